@@ -1,0 +1,44 @@
+# optri: optimal triangulation from two, three or N calibrated views.
+#
+# lib/       the C99 core (no dependencies beyond libm)        -> optri::optri
+# service/   programs: the optri command-line tool             (OPTRI_BUILD_SERVICE)
+# bindings/  adapters: OpenCV (C++), Python                    (OPTRI_BUILD_OPENCV, OPTRI_BUILD_PYTHON)
+# tests/     Check unit tests, oracles and benchmarks          (OPTRI_BUILD_TESTS)
+cmake_minimum_required(VERSION 3.18)
+project(optri VERSION 0.1.0 LANGUAGES C CXX)
+
+option(OPTRI_BUILD_SERVICE "Build the optri command-line tool" ON)
+option(OPTRI_BUILD_OPENCV  "Build the OpenCV drop-in layer (optri::opencv)" ON)
+option(OPTRI_BUILD_PYTHON  "Build the Python extension (normally built by pip)" OFF)
+option(OPTRI_BUILD_TESTS   "Build the tests and benchmarks" ON)
+option(OPTRI_SANITIZE      "Build everything with AddressSanitizer and UBSan" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+
+if(OPTRI_SANITIZE)
+  # -fno-sanitize-recover makes every UBSan finding fatal, so that a test
+  # run under the sanitizers fails instead of printing and passing.
+  set(_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${_san})
+  add_link_options(${_san})
+endif()
+
+add_subdirectory(lib)
+
+if(OPTRI_BUILD_OPENCV AND EXISTS ${PROJECT_SOURCE_DIR}/bindings/opencv/CMakeLists.txt)
+  add_subdirectory(bindings/opencv)
+endif()
+if(OPTRI_BUILD_SERVICE AND EXISTS ${PROJECT_SOURCE_DIR}/service/CMakeLists.txt)
+  add_subdirectory(service)
+endif()
+if(OPTRI_BUILD_PYTHON)
+  add_subdirectory(bindings/python)
+endif()
+if(OPTRI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

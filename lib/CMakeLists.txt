@@ -1,0 +1,77 @@
+# The C99 core.  No dependency beyond libm, no allocation, no globals.
+add_library(optri
+  src/status.c
+  src/svd.c
+  src/geometry.c
+  src/reconstruct.c
+  src/correct2.c
+  src/correct3.c
+  src/rig.c)
+add_library(optri::optri ALIAS optri)
+set_target_properties(optri PROPERTIES
+  C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+  POSITION_INDEPENDENT_CODE ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME optri)
+target_include_directories(optri PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(optri PRIVATE src)
+# Warnings are errors in the core: it is small enough to keep clean.
+# Not -Wpedantic: ISO C before C23 calls passing `double A[3][4]` to a
+# `const double A[3][4]` parameter a qualifier mismatch, and the fixed-size,
+# const-correct signatures are worth more than that warning.
+target_compile_options(optri PRIVATE -Wall -Wextra -Wshadow
+  -Wstrict-prototypes -Wmissing-prototypes -Werror)
+find_library(OPTRI_LIBM m)
+if(OPTRI_LIBM)
+  # By name, not by the path found: the exported optriTargets.cmake must not
+  # pin the build machine's libm location.
+  target_link_libraries(optri PUBLIC m)
+endif()
+
+# ---- install: headers, target, optriConfig.cmake, optri.pc ---------------
+include(CMakePackageConfigHelpers)
+set(OPTRI_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/optri CACHE INTERNAL "")
+install(TARGETS optri EXPORT optriTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/optri DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT optriTargets NAMESPACE optri:: DESTINATION ${OPTRI_CMAKE_DIR})
+configure_package_config_file(cmake/optriConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/optriConfig.cmake
+  INSTALL_DESTINATION ${OPTRI_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/optriConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/optriConfig.cmake
+              ${PROJECT_BINARY_DIR}/optriConfigVersion.cmake
+        DESTINATION ${OPTRI_CMAKE_DIR})
+# optri.pc finds its prefix relative to itself (${pcfiledir}), so that the
+# install tree may be moved: `cmake --install --prefix`, DESTDIR, a package.
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(OPTRI_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(OPTRI_PC_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(OPTRI_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+else()
+  file(RELATIVE_PATH _optri_pc_up "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+  string(REGEX REPLACE "/$" "" _optri_pc_up "${_optri_pc_up}")
+  set(OPTRI_PC_PREFIX "\${pcfiledir}/${_optri_pc_up}")
+  set(OPTRI_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+  set(OPTRI_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+# A static liboptri needs -lm on the consumer's link line even without
+# --static; a shared one carries it as a dependency of its own.
+get_target_property(_optri_type optri TYPE)
+set(OPTRI_PC_LIBS "-loptri")
+set(OPTRI_PC_LIBS_PRIVATE "")
+if(OPTRI_LIBM)
+  if(_optri_type STREQUAL "STATIC_LIBRARY")
+    string(APPEND OPTRI_PC_LIBS " -lm")
+  else()
+    set(OPTRI_PC_LIBS_PRIVATE "-lm")
+  endif()
+endif()
+configure_file(cmake/optri.pc.in ${PROJECT_BINARY_DIR}/optri.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/optri.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

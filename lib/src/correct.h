@@ -1,0 +1,60 @@
+/*
+ * correct.h (internal) -- optimal correction of image points onto the
+ * variety of consistent point sets: the epipolar variety for two views
+ * (correct2.c) and the trilinear variety for three (correct3.c).
+ *
+ * All points are f0-normalised inhomogeneous coordinates (x/f0, y/f0); the
+ * third homogeneous coordinate is 1 and never moves (the paper's
+ * P_k = diag(1, 1, 0)).
+ */
+#ifndef OPTRI_SRC_CORRECT_H
+#define OPTRI_SRC_CORRECT_H
+
+#include <float.h>
+#include <math.h>
+
+#include "optri/optri.h"
+
+/*
+ * Two views: minimise ||x0 - xh0||^2 + ||x1 - xh1||^2 subject to
+ * xh0^T F xh1 = 0 (math.md, "Two views").
+ *
+ * @param[in]  F      normalised fundamental matrix, x0^T F x1 = 0.
+ * @param[in]  x      the two observed points.
+ * @param[out] xh     the corrected points.
+ * @param[out] iters  iterations used.
+ * @return OPTRI_OK, OPTRI_NOT_CONVERGED (cap reached; xh is the last
+ *         iterate), OPTRI_DEGENERATE (the constraint's gradient vanishes:
+ *         both points at their epipoles).
+ */
+optri_status_t optri_correct2(const double F[3][3], const double x[2][2],
+                              const optri_options_t *opt, double xh[2][2], int *iters);
+
+/*
+ * Three views: minimise sum_k ||x_k - xh_k||^2 subject to the nine
+ * trilinear constraints F_pq(xh0, xh1, xh2) = 0 (paper, sections 5-8),
+ * solving each linearised step with the rank-3 generalised inverse
+ * (eq. 33-35), by the paper's 9x9 path or the equivalent 6x6 one
+ * (opt->solver).
+ *
+ * @return OPTRI_OK, OPTRI_NOT_CONVERGED, OPTRI_DEGENERATE (J has rank < 3:
+ *         the points sit on epipoles or the trifocal geometry collapses).
+ */
+optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
+                              const optri_options_t *opt, double xh[3][2], int *iters);
+
+/*
+ * The shared stopping rule: E has stopped changing.  E_prev < 0 means "no
+ * previous value".  Besides the relative test (opt->tol), accept a change
+ * at the rounding floor: a correction x~ of size sqrt(E) perturbed by
+ * rounding of order eps (coordinates are O(1) after f0 scaling) moves E by
+ * about 2 eps sqrt(E), which for small E is far more than tol * E and would
+ * otherwise make the last bits oscillate until the iteration cap.
+ */
+static inline int optri_converged(double E, double E_prev, double tol)
+{
+    return E_prev >= 0.0 &&
+           fabs(E - E_prev) <= tol * E_prev + 16.0 * DBL_EPSILON * sqrt(E_prev);
+}
+
+#endif

@@ -1,0 +1,311 @@
+/*
+ * correct3.c -- optimal correction for three views (Sugaya, Niitsuma &
+ * Kanatani, "Optimal Triangulation from Three Views", sections 5-8, with the
+ * OCR corrections of math.md).
+ *
+ * Each iteration linearises the nine trilinear constraints at the current
+ * corrected points xh and solves for the total correction x~ = x - xh:
+ *     J x~ = F^,   F^ = F(xh) + J x~_prev          (eq. 29-30, corrected)
+ * in the least-norm sense.  Only 3 of the 9 equations are independent near
+ * the variety (it has codimension 3 in the 6-D space of coordinates), and J
+ * drops from rank 6 to rank 3 as xh reaches it, so the system is solved with
+ * the rank-3 truncated generalised inverse (eq. 33-35): x~ = J_3^+ F^.
+ *
+ * Two equivalent ways to apply J_3^+ (math.md):
+ *   OPTRI_SOLVER_PAPER   the paper's: lambda = (J J^T)_3^+ F^, x~ = J^T lambda,
+ *                        a 9x9 SVD;
+ *   OPTRI_SOLVER_NORMAL  J_3^+ = V_3 W_3^-1 V_3^T J^T from the eigensystem
+ *                        J^T J = V W V^T, a 6x6 Jacobi.
+ * They agree to rounding: J^T (J J^T)_3^+ = J_3^+.
+ *   OPTRI_SOLVER_FAST    the four equations F_pq, p, q in {1, 2} (0-based
+ *                        {0, 1}), solved by the rank-3 inverse of their 4x4
+ *                        system, see step_fast().
+ */
+#include <float.h>
+#include <math.h>
+
+#include "correct.h"
+#include "optri/geometry.h"
+#include "optri/svd.h"
+#include "trilinear.h"
+
+/* x~ = J_3^+ F^ through the 9x9 system C = J J^T (eq. 33-35). */
+static optri_status_t step_paper(const double J[9][6], const double Fh[9], double xt[6])
+{
+    double C[9][9], Cp[9][9], lam[9];
+    for (int a = 0; a < 9; ++a)
+        for (int b = a; b < 9; ++b) {
+            double s = 0.0;
+            for (int c = 0; c < 6; ++c)
+                s += J[a][c] * J[b][c];
+            C[a][b] = C[b][a] = s;
+        }
+    optri_status_t st = optri_pinv_rank(9, 9, &C[0][0], 3, &Cp[0][0]);
+    if (st < 0)
+        return st;
+    for (int a = 0; a < 9; ++a) {
+        double s = 0.0;
+        for (int b = 0; b < 9; ++b)
+            s += Cp[a][b] * Fh[b];
+        lam[a] = s;
+    }
+    for (int c = 0; c < 6; ++c) {
+        double s = 0.0;
+        for (int a = 0; a < 9; ++a)
+            s += J[a][c] * lam[a];
+        xt[c] = s;
+    }
+    return st;
+}
+
+/* x~ = V_3 W_3^-1 V_3^T (J^T F^) through the 6x6 eigensystem of J^T J. */
+static optri_status_t step_normal(const double J[9][6], const double Fh[9], double xt[6])
+{
+    double N[6][6], V[6][6], w[6], g[6];
+    for (int a = 0; a < 6; ++a) {
+        double s = 0.0;
+        for (int r = 0; r < 9; ++r)
+            s += J[r][a] * Fh[r];
+        g[a] = s;
+        for (int b = a; b < 6; ++b) {
+            double t = 0.0;
+            for (int r = 0; r < 9; ++r)
+                t += J[r][a] * J[r][b];
+            N[a][b] = N[b][a] = t;
+        }
+    }
+    optri_status_t st = optri_symeig(6, &N[0][0], w, &V[0][0]);
+    if (st < 0)
+        return st;
+    for (int c = 0; c < 6; ++c)
+        xt[c] = 0.0;
+    /* Eigenvalues are squared singular values: a relative cut at 1e-14
+     * corresponds to a singular value ratio of 1e-7, the precision that the
+     * explicit product J^T J still resolves. */
+    for (int k = 0; k < 3; ++k) {
+        if (!(w[k] > 1e-14 * w[0]))
+            break;
+        double s = 0.0;
+        for (int c = 0; c < 6; ++c)
+            s += V[c][k] * g[c];
+        s /= w[k];
+        for (int c = 0; c < 6; ++c)
+            xt[c] += s * V[c][k];
+    }
+    return st;
+}
+
+/* The four-equation system (OPTRI_SOLVER_FAST).
+ *
+ * Why four suffice: with third coordinates 1, rows 1, 2 of [x1]_x span its
+ * row space and columns 1, 2 of [x2]_x its column space, so every F_pq is a
+ * combination of F_11, F_12, F_21, F_22 (the point-point-point incidence has
+ * exactly four independent trilinearities, HZ 15.2).  Their zero set is the
+ * same variety, and on it their Jacobian J4 has the same rank-3 row space as
+ * the full J, so the converged projection is the same.
+ *
+ * The step is x~ = J4^T (M)_3^+ F^4 with M = J4 J4^T.  Removing the one
+ * smallest eigenpair (w4, u4) of M needs no iterative eigensolver:
+ *  - adj(M) = det(M) M^-1 has u4 as dominant eigenvector with eigenvalue
+ *    ratio w4/w3 -- of order (noise/scale)^2 -- so its largest column,
+ *    refined by two power steps, gives u4 to working precision, and it stays
+ *    well defined when M is exactly singular (noise-free data), where an
+ *    inverse would not;
+ *  - lifting w4 by c = trace(M) makes M + c u4 u4^T well conditioned, and
+ *    solving it against the right-hand side with its u4 part removed gives
+ *    exactly sum_{k<=3} u_k u_k^T F^ / w_k = (M)_3^+ F^.
+ */
+static double det3(double a, double b, double c, double d, double e, double f, double g, double h,
+                   double i)
+{
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+}
+
+static void adjugate4_sym(const double M[4][4], double A[4][4])
+{
+    for (int r = 0; r < 4; ++r)
+        for (int c = r; c < 4; ++c) {
+            double m[9];
+            int t = 0;
+            for (int i = 0; i < 4; ++i)
+                if (i != c)
+                    for (int j = 0; j < 4; ++j)
+                        if (j != r)
+                            m[t++] = M[i][j];
+            const double v = det3(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]);
+            A[r][c] = A[c][r] = ((r + c) % 2) ? -v : v;
+        }
+}
+
+/* Solve the SPD 4x4 system K y = b by Cholesky; 0 if K is not positive. */
+static int solve_spd4(double K[4][4], const double b[4], double y[4])
+{
+    for (int j = 0; j < 4; ++j) {
+        double d = K[j][j];
+        for (int k = 0; k < j; ++k)
+            d -= K[j][k] * K[j][k];
+        if (!(d > 0.0))
+            return 0;
+        K[j][j] = sqrt(d);
+        for (int i = j + 1; i < 4; ++i) {
+            double s = K[i][j];
+            for (int k = 0; k < j; ++k)
+                s -= K[i][k] * K[j][k];
+            K[i][j] = s / K[j][j];
+        }
+    }
+    double z[4];
+    for (int i = 0; i < 4; ++i) {
+        double s = b[i];
+        for (int k = 0; k < i; ++k)
+            s -= K[i][k] * z[k];
+        z[i] = s / K[i][i];
+    }
+    for (int i = 3; i >= 0; --i) {
+        double s = z[i];
+        for (int k = i + 1; k < 4; ++k)
+            s -= K[k][i] * y[k];
+        y[i] = s / K[i][i];
+    }
+    return 1;
+}
+
+static optri_status_t step_fast(const double J[4][6], const double Fh[4], double xt[6])
+{
+    double M[4][4], A[4][4], u[4], v[4];
+    for (int a = 0; a < 4; ++a)
+        for (int b = a; b < 4; ++b) {
+            double s = 0.0;
+            for (int c = 0; c < 6; ++c)
+                s += J[a][c] * J[b][c];
+            M[a][b] = M[b][a] = s;
+        }
+    adjugate4_sym(M, A);
+    int best = 0;
+    for (int i = 1; i < 4; ++i)
+        if (A[i][i] > A[best][best])
+            best = i;
+    /* adj(M) = 0 means rank(M) <= 2: fewer than three independent equations,
+     * so the step is not determined. */
+    if (!(A[best][best] > 0.0))
+        return OPTRI_DEGENERATE;
+    for (int i = 0; i < 4; ++i)
+        u[i] = A[i][best];
+    for (int pass = 0; pass < 3; ++pass) {
+        double n = 0.0;
+        for (int i = 0; i < 4; ++i)
+            n += u[i] * u[i];
+        n = 1.0 / sqrt(n);
+        for (int i = 0; i < 4; ++i)
+            u[i] *= n;
+        if (pass == 2)
+            break;
+        for (int i = 0; i < 4; ++i)
+            v[i] = A[i][0] * u[0] + A[i][1] * u[1] + A[i][2] * u[2] + A[i][3] * u[3];
+        for (int i = 0; i < 4; ++i)
+            u[i] = v[i];
+    }
+    const double c = M[0][0] + M[1][1] + M[2][2] + M[3][3];
+    const double uF = u[0] * Fh[0] + u[1] * Fh[1] + u[2] * Fh[2] + u[3] * Fh[3];
+    double K[4][4], rhs[4], lam[4];
+    for (int i = 0; i < 4; ++i) {
+        rhs[i] = Fh[i] - uF * u[i];
+        for (int j = 0; j < 4; ++j)
+            K[i][j] = M[i][j] + c * u[i] * u[j];
+    }
+    if (!solve_spd4(K, rhs, lam))
+        return OPTRI_DEGENERATE;
+    const double ul = u[0] * lam[0] + u[1] * lam[1] + u[2] * lam[2] + u[3] * lam[3];
+    for (int i = 0; i < 4; ++i)
+        lam[i] -= ul * u[i];
+    for (int q = 0; q < 6; ++q)
+        xt[q] = J[0][q] * lam[0] + J[1][q] * lam[1] + J[2][q] * lam[2] + J[3][q] * lam[3];
+    return OPTRI_OK;
+}
+
+/* F_pq and dF_pq/d(x0, y0, x1, y1, x2, y2) for p, q in {0, 1}: the four
+ * rows of the full residual and Jacobian that OPTRI_SOLVER_FAST uses,
+ * computed without the other five.  Column layout as in
+ * optri_trilinear_jacobian(). */
+static void residual4(const double T[3][3][3], const double a[3], const double b[3],
+                      const double c[3], double J[4][6], double F[4])
+{
+    static const double e[2][3] = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}};
+    double A[3][3];
+    optri_contract_first(T, a, A);
+    for (int r = 0; r < 4; ++r) {
+        const int p = r / 2, q = r % 2;
+        F[r] = optri_trilinear_pq(A, b, c, p, q);
+        for (int s = 0; s < 2; ++s) {
+            J[r][s] = optri_trilinear_pq(T[s], b, c, p, q);
+            J[r][2 + s] = optri_trilinear_pq(A, e[s], c, p, q);
+            J[r][4 + s] = optri_trilinear_pq(A, b, e[s], p, q);
+        }
+    }
+}
+
+/* sigma_3(J) > 0: the three independent constraints really are there.  A
+ * Jacobian of rank < 3 means the points sit where the trilinear variety is
+ * singular (on epipoles, or on the line of camera centres). */
+static int jacobian_has_rank3(const double J[9][6])
+{
+    double S[6];
+    if (optri_svd(9, 6, &J[0][0], NULL, S, NULL) < 0)
+        return 0;
+    return S[2] > 1e3 * DBL_EPSILON * S[0];
+}
+
+optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
+                              const optri_options_t *opt, double xh[3][2], int *iters)
+{
+    double xt[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    double E_prev = -1.0;
+    for (int k = 0; k < 3; ++k)
+        xh[k][0] = x[k][0], xh[k][1] = x[k][1];
+    for (int it = 1; it <= opt->max_iterations; ++it) {
+        const double a[3] = {xh[0][0], xh[0][1], 1.0};
+        const double b[3] = {xh[1][0], xh[1][1], 1.0};
+        const double c[3] = {xh[2][0], xh[2][1], 1.0};
+        optri_status_t st;
+        if (opt->solver == OPTRI_SOLVER_FAST) {
+            double J4[4][6], Fh4[4];
+            residual4(T, a, b, c, J4, Fh4);
+            for (int r = 0; r < 4; ++r)
+                for (int q = 0; q < 6; ++q)
+                    Fh4[r] += J4[r][q] * xt[q];
+            st = step_fast(J4, Fh4, xt);
+        } else {
+            double J[9][6], F[3][3], Fh[9];
+            optri_trilinear_jacobian(T, a, b, c, J);
+            optri_trilinear(T, a, b, c, F);
+            if (it == 1 && !jacobian_has_rank3(J)) {
+                *iters = it;
+                return OPTRI_DEGENERATE;
+            }
+            for (int r = 0; r < 9; ++r) {
+                double s = F[r / 3][r % 3];
+                for (int q = 0; q < 6; ++q)
+                    s += J[r][q] * xt[q];
+                Fh[r] = s;
+            }
+            st = opt->solver == OPTRI_SOLVER_NORMAL ? step_normal(J, Fh, xt)
+                                                    : step_paper(J, Fh, xt);
+        }
+        if (st != OPTRI_OK && st != OPTRI_NOT_CONVERGED) {
+            *iters = it;
+            return OPTRI_DEGENERATE;
+        }
+        double E = 0.0;
+        for (int q = 0; q < 6; ++q)
+            E += xt[q] * xt[q];
+        for (int k = 0; k < 3; ++k)
+            xh[k][0] = x[k][0] - xt[2 * k], xh[k][1] = x[k][1] - xt[2 * k + 1];
+        if (optri_converged(E, E_prev, opt->tol)) {
+            *iters = it;
+            return OPTRI_OK;
+        }
+        E_prev = E;
+    }
+    *iters = opt->max_iterations;
+    return OPTRI_NOT_CONVERGED;
+}

@@ -1,0 +1,218 @@
+/*
+ * reconstruct.c -- eq. 40 (homogeneous least squares), reprojection,
+ * Gauss-Newton refinement of X, and cheirality.
+ */
+#include "reconstruct.h"
+
+#include <float.h>
+#include <math.h>
+
+#include "optri/svd.h"
+
+optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2],
+                         int normalize_rows, double Xh[4])
+{
+    double A[2 * OPTRI_MAX_VIEWS][4], S[4], V[4][4];
+    for (int k = 0; k < n; ++k) {
+        for (int c = 0; c < 4; ++c) {
+            A[2 * k][c] = x[k][0] * P[k][2][c] - P[k][0][c];
+            A[2 * k + 1][c] = x[k][1] * P[k][2][c] - P[k][1][c];
+        }
+        if (normalize_rows) {
+            for (int r = 2 * k; r < 2 * k + 2; ++r) {
+                double s = 0.0;
+                for (int c = 0; c < 4; ++c)
+                    s += A[r][c] * A[r][c];
+                s = sqrt(s);
+                if (s > 0.0)
+                    for (int c = 0; c < 4; ++c)
+                        A[r][c] /= s;
+            }
+        }
+    }
+    /* With two views A is 4x4; the SVD needs m >= 1 only, any shape works. */
+    optri_status_t st = optri_svd(2 * n, 4, &A[0][0], NULL, S, &V[0][0]);
+    if (st < 0)
+        return st;
+    const double sgn = V[3][3] < 0.0 ? -1.0 : 1.0;
+    for (int c = 0; c < 4; ++c)
+        Xh[c] = sgn * V[c][3];
+    /* If the two smallest singular values are equal (to rounding) the null
+     * space is two-dimensional: the rays are one and the same line. */
+    if (!(S[2] > 64.0 * DBL_EPSILON * S[0]))
+        return OPTRI_DEGENERATE;
+    return st;
+}
+
+/* Row r of the eq. 40 system of one view, scaled to unit length. */
+static void plane_row(const double P[3][4], double u, int r, double out[4])
+{
+    double s = 0.0;
+    for (int c = 0; c < 4; ++c) {
+        out[c] = u * P[2][c] - P[r][c];
+        s += out[c] * out[c];
+    }
+    s = s > 0.0 ? 1.0 / sqrt(s) : 0.0;
+    for (int c = 0; c < 4; ++c)
+        out[c] *= s;
+}
+
+/* The vector orthogonal to three 4-vectors: signed 3x3 minors. */
+static void cross4(const double a[4], const double b[4], const double c[4], double out[4])
+{
+    const double m01 = a[0] * b[1] - a[1] * b[0], m02 = a[0] * b[2] - a[2] * b[0];
+    const double m03 = a[0] * b[3] - a[3] * b[0], m12 = a[1] * b[2] - a[2] * b[1];
+    const double m13 = a[1] * b[3] - a[3] * b[1], m23 = a[2] * b[3] - a[3] * b[2];
+    out[0] = c[1] * m23 - c[2] * m13 + c[3] * m12;
+    out[1] = -(c[0] * m23 - c[2] * m03 + c[3] * m02);
+    out[2] = c[0] * m13 - c[1] * m03 + c[3] * m01;
+    out[3] = -(c[0] * m12 - c[1] * m02 + c[2] * m01);
+}
+
+double optri_intersect2(const double P0[3][4], const double P1[3][4], const double x0[2],
+                        const double x1[2], double Xh[4])
+{
+    double a[4], b[4], c[4], d[4], Xa[4], Xb[4];
+    plane_row(P0, x0[0], 0, a);
+    plane_row(P0, x0[1], 1, b);
+    plane_row(P1, x1[0], 0, c);
+    plane_row(P1, x1[1], 1, d);
+    cross4(a, b, c, Xa);
+    cross4(a, b, d, Xb);
+    double na = 0.0, nb = 0.0;
+    for (int k = 0; k < 4; ++k)
+        na += Xa[k] * Xa[k], nb += Xb[k] * Xb[k];
+    const double *X = na >= nb ? Xa : Xb;
+    const double n = sqrt(na >= nb ? na : nb);
+    if (!(n > 0.0))
+        return 0.0;
+    const double s = (X[3] < 0.0 ? -1.0 : 1.0) / n;
+    for (int k = 0; k < 4; ++k)
+        Xh[k] = s * X[k];
+    return n;
+}
+
+double optri_project(const double P[3][4], const double Xh[4], double x[2])
+{
+    double p[3];
+    for (int r = 0; r < 3; ++r)
+        p[r] = P[r][0] * Xh[0] + P[r][1] * Xh[1] + P[r][2] * Xh[2] + P[r][3] * Xh[3];
+    x[0] = p[0] / p[2];
+    x[1] = p[1] / p[2];
+    return p[2];
+}
+
+double optri_reprojection_error(int n, const double P[][3][4], const double x[][2],
+                                const double Xh[4])
+{
+    double E = 0.0, u[2];
+    for (int k = 0; k < n; ++k) {
+        optri_project(P[k], Xh, u);
+        E += (x[k][0] - u[0]) * (x[k][0] - u[0]) + (x[k][1] - u[1]) * (x[k][1] - u[1]);
+    }
+    return E;
+}
+
+/* Solve the 3x3 symmetric positive system H d = g by Cholesky; 0 if H is
+ * not numerically positive definite. */
+static int solve_spd3(const double H[3][3], const double g[3], double d[3])
+{
+    double L[3][3] = {{0}};
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j <= i; ++j) {
+            double s = H[i][j];
+            for (int k = 0; k < j; ++k)
+                s -= L[i][k] * L[j][k];
+            if (i == j) {
+                if (!(s > 1e-300))
+                    return 0;
+                L[i][i] = sqrt(s);
+            } else {
+                L[i][j] = s / L[j][j];
+            }
+        }
+    }
+    double y[3];
+    for (int i = 0; i < 3; ++i) {
+        double s = g[i];
+        for (int k = 0; k < i; ++k)
+            s -= L[i][k] * y[k];
+        y[i] = s / L[i][i];
+    }
+    for (int i = 2; i >= 0; --i) {
+        double s = y[i];
+        for (int k = i + 1; k < 3; ++k)
+            s -= L[k][i] * d[k];
+        d[i] = s / L[i][i];
+    }
+    return 1;
+}
+
+void optri_refine_point(int n, const double P[][3][4], const double x[][2], double Xh[4],
+                        double *E)
+{
+    /* Near infinity the inhomogeneous parametrisation breaks down; the
+     * corrected points already describe such a point well. */
+    const double nrm = sqrt(Xh[0] * Xh[0] + Xh[1] * Xh[1] + Xh[2] * Xh[2] + Xh[3] * Xh[3]);
+    if (!(fabs(Xh[3]) > 1e-9 * nrm))
+        return;
+    double X[3] = {Xh[0] / Xh[3], Xh[1] / Xh[3], Xh[2] / Xh[3]};
+    double Ecur = *E;
+    /* Started at the corrected solution this converges quadratically; 8
+     * steps is far more than the 1-2 it takes, and bounds the work. */
+    for (int it = 0; it < 8; ++it) {
+        double H[3][3] = {{0}}, g[3] = {0}, d[3];
+        for (int k = 0; k < n; ++k) {
+            double p[3];
+            for (int r = 0; r < 3; ++r)
+                p[r] = P[k][r][0] * X[0] + P[k][r][1] * X[1] + P[k][r][2] * X[2] + P[k][r][3];
+            const double iw = 1.0 / p[2];
+            const double u = p[0] * iw, v = p[1] * iw;
+            const double ru = x[k][0] - u, rv = x[k][1] - v;
+            double Ju[3], Jv[3];
+            for (int c = 0; c < 3; ++c) {
+                Ju[c] = (P[k][0][c] - u * P[k][2][c]) * iw;
+                Jv[c] = (P[k][1][c] - v * P[k][2][c]) * iw;
+            }
+            for (int a = 0; a < 3; ++a) {
+                g[a] += Ju[a] * ru + Jv[a] * rv;
+                for (int b = 0; b < 3; ++b)
+                    H[a][b] += Ju[a] * Ju[b] + Jv[a] * Jv[b];
+            }
+        }
+        if (!solve_spd3(H, g, d))
+            break;
+        const double Xn[4] = {X[0] + d[0], X[1] + d[1], X[2] + d[2], 1.0};
+        const double En = optri_reprojection_error(n, P, x, Xn);
+        if (!(En < Ecur))
+            break;
+        const double gain = Ecur - En;
+        X[0] = Xn[0], X[1] = Xn[1], X[2] = Xn[2];
+        Ecur = En;
+        if (gain <= 1e-15 * En)
+            break;
+    }
+    if (Ecur < *E) {
+        Xh[0] = X[0], Xh[1] = X[1], Xh[2] = X[2], Xh[3] = 1.0;
+        *E = Ecur;
+    }
+}
+
+optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign[],
+                                const double Xh[4])
+{
+    int pos = 0, neg = 0;
+    for (int k = 0; k < n; ++k) {
+        const double w =
+            P[k][2][0] * Xh[0] + P[k][2][1] * Xh[1] + P[k][2][2] * Xh[2] + P[k][2][3] * Xh[3];
+        /* A homogeneous point with Xh[3] < 0 is the same point as -Xh. */
+        const double depth = sign[k] * w * (Xh[3] < 0.0 ? -1.0 : 1.0);
+        if (depth > 0.0)
+            ++pos;
+        else if (depth < 0.0)
+            ++neg;
+        else
+            return OPTRI_DEGENERATE;
+    }
+    return (pos && neg) ? OPTRI_BEHIND_CAMERA : OPTRI_OK;
+}

@@ -1,0 +1,21 @@
+# Tests.  Each area has its own folder and CMakeLists.txt:
+#   support/  shared test helpers (random cameras, the Model House loader,
+#             the Eigen Levenberg-Marquardt oracle)
+#   lib/      Check unit tests of the C core
+#   cli/      end-to-end tests of service/optri
+#   opencv/   tests of the OpenCV drop-in against real OpenCV
+#   python/   pytest suite for the Python package (driven by `make test`)
+#   bench/    benchmarks: built, never run by CTest
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Real data that no one here wrote (see its NOTES.md).
+set(OPTRI_HOUSE_DIR "${PROJECT_SOURCE_DIR}/../shared/data/oxford-house"
+    CACHE PATH "Oxford VGG Model House data")
+
+foreach(_area support lib cli opencv bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_area}/CMakeLists.txt)
+    add_subdirectory(${_area})
+  endif()
+endforeach()
