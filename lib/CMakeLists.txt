@@ -6,7 +6,8 @@ add_library(optri
   src/reconstruct.c
   src/correct2.c
   src/correct3.c
-  src/rig.c)
+  src/rig.c
+  src/batch.c)
 add_library(optri::optri ALIAS optri)
 set_target_properties(optri PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
@@ -23,6 +24,14 @@ target_include_directories(optri PRIVATE src)
 # const-correct signatures are worth more than that warning.
 target_compile_options(optri PRIVATE -Wall -Wextra -Wshadow
   -Wstrict-prototypes -Wmissing-prototypes -Werror)
+# Threads serve only the batch entry point (optri_options_t.n_threads); a
+# bare-metal build turns them off and keeps a pure C99 + libm library.
+option(OPTRI_WITH_THREADS "Let batch calls use POSIX threads" ON)
+if(OPTRI_WITH_THREADS)
+  find_package(Threads REQUIRED)
+  target_compile_definitions(optri PRIVATE OPTRI_WITH_THREADS _POSIX_C_SOURCE=200809L)
+  target_link_libraries(optri PUBLIC Threads::Threads)
+endif()
 find_library(OPTRI_LIBM m)
 if(OPTRI_LIBM)
   # By name, not by the path found: the exported optriTargets.cmake must not

@@ -44,17 +44,42 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
                               const optri_options_t *opt, double xh[3][2], int *iters);
 
 /*
- * The shared stopping rule: E has stopped changing.  E_prev < 0 means "no
- * previous value".  Besides the relative test (opt->tol), accept a change
- * at the rounding floor: a correction x~ of size sqrt(E) perturbed by
- * rounding of order eps (coordinates are O(1) after f0 scaling) moves E by
- * about 2 eps sqrt(E), which for small E is far more than tol * E and would
- * otherwise make the last bits oscillate until the iteration cap.
+ * The shared stopping rule, fed one E per iteration.  It stops when E has
+ * stopped changing:
+ *  - |dE| <= tol * E_prev (opt->tol), or
+ *  - |dE| is at the rounding floor: a correction x~ of size sqrt(E) moved by
+ *    rounding of order eps (coordinates are O(1) after f0 scaling) changes E
+ *    by about 2 eps sqrt(E), far more than tol * E when E is small, or
+ *  - |dE| is already tiny (1e-8 relative) and no longer shrinking: the
+ *    iteration converges at least linearly, so a change that stops
+ *    shrinking is rounding noise, whatever its exact size (the J of a
+ *    weakly curved constraint amplifies it beyond the floor above).
+ * A genuinely oscillating iteration changes E by far more than 1e-8 and
+ * runs to the cap.
  */
-static inline int optri_converged(double E, double E_prev, double tol)
+typedef struct optri_stop {
+    double E_prev;  /* < 0: no previous value */
+    double dE_prev; /* < 0: no previous change */
+} optri_stop_t;
+
+static inline optri_stop_t optri_stop_init(void)
 {
-    return E_prev >= 0.0 &&
-           fabs(E - E_prev) <= tol * E_prev + 16.0 * DBL_EPSILON * sqrt(E_prev);
+    optri_stop_t s = {-1.0, -1.0};
+    return s;
+}
+
+static inline int optri_converged(optri_stop_t *s, double E, double tol)
+{
+    if (s->E_prev < 0.0) {
+        s->E_prev = E;
+        return 0;
+    }
+    const double dE = fabs(E - s->E_prev);
+    const int done = dE <= tol * s->E_prev + 16.0 * DBL_EPSILON * sqrt(s->E_prev) ||
+                     (s->dE_prev >= 0.0 && dE <= 1e-8 * s->E_prev && dE >= s->dE_prev);
+    s->E_prev = E;
+    s->dE_prev = dE;
+    return done;
 }
 
 #endif

@@ -16,7 +16,7 @@ optri_status_t optri_correct2(const double F[3][3], const double x[2][2],
                               const optri_options_t *opt, double xh[2][2], int *iters)
 {
     double xt[4] = {0.0, 0.0, 0.0, 0.0}; /* x~ = x - xh */
-    double E_prev = -1.0;
+    optri_stop_t stop = optri_stop_init();
     xh[0][0] = x[0][0], xh[0][1] = x[0][1];
     xh[1][0] = x[1][0], xh[1][1] = x[1][1];
     for (int it = 1; it <= opt->max_iterations; ++it) {
@@ -29,9 +29,11 @@ optri_status_t optri_correct2(const double F[3][3], const double x[2][2],
         const double g = a[0] * Fb[0] + a[1] * Fb[1] + a[2] * Fb[2];
         const double J[4] = {Fb[0], Fb[1], Fta[0], Fta[1]};
         const double JJ = J[0] * J[0] + J[1] * J[1] + J[2] * J[2] + J[3] * J[3];
-        /* JJ = 0 only when both points sit on their epipoles, where every
-         * correction is optimal and none is determined. */
-        if (!(JJ > 0.0)) {
+        /* JJ = 0 only when both points sit on their epipoles, where no
+         * correction is determined.  F has unit norm and the points are O(1),
+         * so JJ is O(1) in general; 1e-24 (a gradient of 1e-12) is rounding
+         * around an exact epipole. */
+        if (!(JJ > 1e-24)) {
             *iters = it;
             return OPTRI_DEGENERATE;
         }
@@ -43,11 +45,10 @@ optri_status_t optri_correct2(const double F[3][3], const double x[2][2],
         }
         xh[0][0] = x[0][0] - xt[0], xh[0][1] = x[0][1] - xt[1];
         xh[1][0] = x[1][0] - xt[2], xh[1][1] = x[1][1] - xt[3];
-        if (optri_converged(E, E_prev, opt->tol)) {
+        if (optri_converged(&stop, E, opt->tol)) {
             *iters = it;
             return OPTRI_OK;
         }
-        E_prev = E;
     }
     *iters = opt->max_iterations;
     return OPTRI_NOT_CONVERGED;

@@ -186,8 +186,11 @@ static optri_status_t step_fast(const double J[4][6], const double Fh[4], double
         if (A[i][i] > A[best][best])
             best = i;
     /* adj(M) = 0 means rank(M) <= 2: fewer than three independent equations,
-     * so the step is not determined. */
-    if (!(A[best][best] > 0.0))
+     * so the step is not determined.  adj(M)_ii ~ w1 w2 w3 <= trace^3; the
+     * cut is a geometric-mean eigenvalue ratio of 1e-10, rounding level for
+     * the explicit product J4 J4^T. */
+    const double c = M[0][0] + M[1][1] + M[2][2] + M[3][3];
+    if (!(A[best][best] > 1e-30 * c * c * c))
         return OPTRI_DEGENERATE;
     for (int i = 0; i < 4; ++i)
         u[i] = A[i][best];
@@ -205,7 +208,6 @@ static optri_status_t step_fast(const double J[4][6], const double Fh[4], double
         for (int i = 0; i < 4; ++i)
             u[i] = v[i];
     }
-    const double c = M[0][0] + M[1][1] + M[2][2] + M[3][3];
     const double uF = u[0] * Fh[0] + u[1] * Fh[1] + u[2] * Fh[2] + u[3] * Fh[3];
     double K[4][4], rhs[4], lam[4];
     for (int i = 0; i < 4; ++i) {
@@ -259,7 +261,7 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
                               const optri_options_t *opt, double xh[3][2], int *iters)
 {
     double xt[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    double E_prev = -1.0;
+    optri_stop_t stop = optri_stop_init();
     for (int k = 0; k < 3; ++k)
         xh[k][0] = x[k][0], xh[k][1] = x[k][1];
     for (int it = 1; it <= opt->max_iterations; ++it) {
@@ -300,11 +302,10 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
             E += xt[q] * xt[q];
         for (int k = 0; k < 3; ++k)
             xh[k][0] = x[k][0] - xt[2 * k], xh[k][1] = x[k][1] - xt[2 * k + 1];
-        if (optri_converged(E, E_prev, opt->tol)) {
+        if (optri_converged(&stop, E, opt->tol)) {
             *iters = it;
             return OPTRI_OK;
         }
-        E_prev = E;
     }
     *iters = opt->max_iterations;
     return OPTRI_NOT_CONVERGED;

@@ -148,6 +148,42 @@ static int solve_spd3(const double H[3][3], const double g[3], double d[3])
     return 1;
 }
 
+/* Reprojection residuals of X over n views, accumulated into the
+ * Gauss-Newton system H = A^T A, g = A^T r; returns E = |r|^2. */
+static double gauss_newton_system(int n, const double P[][3][4], const double x[][2],
+                                  const double X[3], double H[3][3], double g[3])
+{
+    double E = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        g[a] = 0.0;
+        for (int b = 0; b < 3; ++b)
+            H[a][b] = 0.0;
+    }
+    for (int k = 0; k < n; ++k) {
+        double p[3];
+        for (int r = 0; r < 3; ++r)
+            p[r] = P[k][r][0] * X[0] + P[k][r][1] * X[1] + P[k][r][2] * X[2] + P[k][r][3];
+        const double iw = 1.0 / p[2];
+        const double u = p[0] * iw, v = p[1] * iw;
+        const double ru = x[k][0] - u, rv = x[k][1] - v;
+        E += ru * ru + rv * rv;
+        double Ju[3], Jv[3];
+        for (int c = 0; c < 3; ++c) {
+            Ju[c] = (P[k][0][c] - u * P[k][2][c]) * iw;
+            Jv[c] = (P[k][1][c] - v * P[k][2][c]) * iw;
+        }
+        for (int a = 0; a < 3; ++a) {
+            g[a] += Ju[a] * ru + Jv[a] * rv;
+            for (int b = 0; b <= a; ++b)
+                H[a][b] += Ju[a] * Ju[b] + Jv[a] * Jv[b];
+        }
+    }
+    for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b)
+            H[a][b] = H[b][a];
+    return E;
+}
+
 void optri_refine_point(int n, const double P[][3][4], const double x[][2], double Xh[4],
                         double *E)
 {
@@ -157,44 +193,28 @@ void optri_refine_point(int n, const double P[][3][4], const double x[][2], doub
     if (!(fabs(Xh[3]) > 1e-9 * nrm))
         return;
     double X[3] = {Xh[0] / Xh[3], Xh[1] / Xh[3], Xh[2] / Xh[3]};
-    double Ecur = *E;
-    /* Started at the corrected solution this converges quadratically; 8
-     * steps is far more than the 1-2 it takes, and bounds the work. */
+    double Xbest[3] = {X[0], X[1], X[2]};
+    double Ebest = INFINITY;
+    /* Started at the corrected solution this converges quadratically and
+     * usually stops at once: the predicted gain g^T H^-1 g is already below
+     * rounding.  8 passes bound the work on anything else. */
     for (int it = 0; it < 8; ++it) {
-        double H[3][3] = {{0}}, g[3] = {0}, d[3];
-        for (int k = 0; k < n; ++k) {
-            double p[3];
-            for (int r = 0; r < 3; ++r)
-                p[r] = P[k][r][0] * X[0] + P[k][r][1] * X[1] + P[k][r][2] * X[2] + P[k][r][3];
-            const double iw = 1.0 / p[2];
-            const double u = p[0] * iw, v = p[1] * iw;
-            const double ru = x[k][0] - u, rv = x[k][1] - v;
-            double Ju[3], Jv[3];
-            for (int c = 0; c < 3; ++c) {
-                Ju[c] = (P[k][0][c] - u * P[k][2][c]) * iw;
-                Jv[c] = (P[k][1][c] - v * P[k][2][c]) * iw;
-            }
-            for (int a = 0; a < 3; ++a) {
-                g[a] += Ju[a] * ru + Jv[a] * rv;
-                for (int b = 0; b < 3; ++b)
-                    H[a][b] += Ju[a] * Ju[b] + Jv[a] * Jv[b];
-            }
-        }
+        double H[3][3], g[3], d[3];
+        const double Ecur = gauss_newton_system(n, P, x, X, H, g);
+        if (!(Ecur < Ebest))
+            break; /* the last step did not help: keep the best point */
+        Ebest = Ecur;
+        Xbest[0] = X[0], Xbest[1] = X[1], Xbest[2] = X[2];
         if (!solve_spd3(H, g, d))
             break;
-        const double Xn[4] = {X[0] + d[0], X[1] + d[1], X[2] + d[2], 1.0};
-        const double En = optri_reprojection_error(n, P, x, Xn);
-        if (!(En < Ecur))
+        const double gain = g[0] * d[0] + g[1] * d[1] + g[2] * d[2];
+        if (!(gain > 1e-15 * Ecur))
             break;
-        const double gain = Ecur - En;
-        X[0] = Xn[0], X[1] = Xn[1], X[2] = Xn[2];
-        Ecur = En;
-        if (gain <= 1e-15 * En)
-            break;
+        X[0] += d[0], X[1] += d[1], X[2] += d[2];
     }
-    if (Ecur < *E) {
-        Xh[0] = X[0], Xh[1] = X[1], Xh[2] = X[2], Xh[3] = 1.0;
-        *E = Ecur;
+    if (Ebest < *E) {
+        Xh[0] = Xbest[0], Xh[1] = Xbest[1], Xh[2] = Xbest[2], Xh[3] = 1.0;
+        *E = Ebest;
     }
 }
 

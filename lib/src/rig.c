@@ -13,23 +13,25 @@
 #include "optri/optri.h"
 #include "optri/svd.h"
 #include "reconstruct.h"
+#include "rig_internal.h"
 
 optri_options_t optri_options_default(void)
 {
     optri_options_t o;
     o.method = OPTRI_METHOD_OPTIMAL;
-    o.solver = OPTRI_SOLVER_PAPER;
+    o.solver = OPTRI_SOLVER_FAST;
     o.max_iterations = 50;
     o.tol = 1e-12;
+    o.n_threads = 1;
     return o;
 }
 
-static int options_valid(const optri_options_t *o)
+int optri_options_valid(const optri_options_t *o)
 {
     return (o->method == OPTRI_METHOD_OPTIMAL || o->method == OPTRI_METHOD_LINEAR) &&
            (o->solver == OPTRI_SOLVER_PAPER || o->solver == OPTRI_SOLVER_NORMAL ||
             o->solver == OPTRI_SOLVER_FAST) &&
-           o->max_iterations >= 1 && o->tol >= 0.0 && isfinite(o->tol);
+           o->max_iterations >= 1 && o->tol >= 0.0 && isfinite(o->tol) && o->n_threads >= 0;
 }
 
 /* Camera centre: the unit null vector of P (rank 3 checked by the caller). */
@@ -100,15 +102,28 @@ optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[
         rig->depth_sign[k] = detM > 0.0 ? 1.0 : (detM < 0.0 ? -1.0 : 0.0);
         camera_centre(rig->P[k], C[k]);
     }
-    /* Coincident centres: |C_i . C_j| = 1 for unit homogeneous centres.
-     * sin^2 of the angle below 1e-20 is a baseline ~1e-10 of the scene
-     * scale, which no measurement can resolve. */
+    /* Coincident centres: the unit homogeneous centres agree up to sign.
+     * min |C_i -+ C_j| = 2 sin(angle / 2) is accurate for small angles
+     * (1 - (C_i . C_j)^2 is not); below 1e-10 the baseline is ~1e-10 of the
+     * scene scale, which no measurement can resolve. */
     for (int i = 0; i < n_views; ++i)
         for (int j = i + 1; j < n_views; ++j) {
-            const double d = C[i][0] * C[j][0] + C[i][1] * C[j][1] + C[i][2] * C[j][2] +
-                             C[i][3] * C[j][3];
-            if (1.0 - d * d < 1e-20)
+            double dm = 0.0, dp = 0.0;
+            for (int c = 0; c < 4; ++c) {
+                dm += (C[i][c] - C[j][c]) * (C[i][c] - C[j][c]);
+                dp += (C[i][c] + C[j][c]) * (C[i][c] + C[j][c]);
+            }
+            if ((dm < dp ? dm : dp) < 1e-20)
                 rig->degenerate = 1;
+            if (C[i][3] != 0.0 && C[j][3] != 0.0) {
+                double b = 0.0;
+                for (int c = 0; c < 3; ++c) {
+                    const double d = C[i][c] / C[i][3] - C[j][c] / C[j][3];
+                    b += d * d;
+                }
+                if (sqrt(b) > rig->baseline)
+                    rig->baseline = sqrt(b);
+            }
         }
     if (n_views == 2 && optri_fundamental(rig->P[0], rig->P[1], rig->F) != OPTRI_OK)
         rig->degenerate = 1;
@@ -125,6 +140,25 @@ static void fill_nan(optri_result_t *res, optri_status_t st)
     res->err_px2 = NAN;
     res->iterations = 0;
     res->status = st;
+}
+
+/* A point whose distance from camera 0 exceeds 1e10 baselines subtends a
+ * parallax below 1e-10 rad: at infinity to working precision, the rays are
+ * parallel and the depth is not determined.  (Far points that noise pushes
+ * towards infinity stay well inside this: their parallax is of the order of
+ * the noise, ~1e-3 rad.) */
+static int at_infinity(const optri_rig_t *rig, const double Xh[4])
+{
+    const double *C0 = rig->C[0];
+    if (C0[3] == 0.0 || !(rig->baseline > 0.0))
+        return 0;
+    double d2 = 0.0;
+    for (int c = 0; c < 3; ++c) {
+        const double d = Xh[c] * C0[3] - C0[c] * Xh[3];
+        d2 += d * d;
+    }
+    /* |X - C0| = sqrt(d2) / |w C0[3]|, compared without dividing. */
+    return fabs(Xh[3] * C0[3]) * 1e10 * rig->baseline < sqrt(d2);
 }
 
 /* Write X, its projections and the pixel error for a homogeneous point, and
@@ -144,7 +178,7 @@ static optri_status_t finish(const optri_rig_t *rig, const double x_pix[][2], co
     }
     if (st == OPTRI_OK) {
         if (!isfinite(res->X_world[0]) || !isfinite(res->X_world[1]) ||
-            !isfinite(res->X_world[2]))
+            !isfinite(res->X_world[2]) || !isfinite(res->err_px2) || at_infinity(rig, Xh))
             st = OPTRI_DEGENERATE;
         else
             st = optri_cheirality(n, rig->P, rig->depth_sign, Xh);
@@ -273,7 +307,9 @@ static optri_status_t triangulate_optimal(const optri_rig_t *rig, const optri_op
             if (Ec < E)
                 E = Ec, memcpy(Xh, Xc, sizeof Xc);
         }
-        if (st == OPTRI_OK && (!consistent || E < E_proj * (1.0 - 1e-9)))
+        /* 1e-20 (normalised) is the rounding floor of a noise-free point,
+         * as in point_from_corrected(). */
+        if (st == OPTRI_OK && (!consistent || E < E_proj * (1.0 - 1e-9) - 1e-20))
             st = OPTRI_NOT_CONVERGED;
     }
     if (!isfinite(E)) {
@@ -297,7 +333,7 @@ optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const optri_options
         fill_nan(res, OPTRI_ERR_NULL);
         return OPTRI_ERR_NULL;
     }
-    if (!options_valid(opt)) {
+    if (!optri_options_valid(opt)) {
         fill_nan(res, OPTRI_ERR_OPTION);
         return OPTRI_ERR_OPTION;
     }
@@ -328,26 +364,6 @@ optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const optri_options
         return finish(rig, x_pix, Xh, OPTRI_DEGENERATE, res);
     }
     return triangulate_optimal(rig, opt, x_pix, res);
-}
-
-optri_status_t optri_rig_triangulate_batch(const optri_rig_t *rig, const optri_options_t *opt,
-                                           size_t n, const double x_pix[][2],
-                                           optri_result_t *res)
-{
-    if (!rig || (n > 0 && (!x_pix || !res)))
-        return OPTRI_ERR_NULL;
-    const optri_options_t def = optri_options_default();
-    if (!opt)
-        opt = &def;
-    if (!options_valid(opt))
-        return OPTRI_ERR_OPTION;
-    if (rig->n_views < 2 || rig->n_views > OPTRI_MAX_VIEWS)
-        return OPTRI_ERR_SIZE;
-    if (opt->method == OPTRI_METHOD_OPTIMAL && rig->n_views > 3)
-        return OPTRI_ERR_UNSUPPORTED;
-    for (size_t i = 0; i < n; ++i)
-        optri_rig_triangulate(rig, opt, x_pix + i * (size_t)rig->n_views, &res[i]);
-    return OPTRI_OK;
 }
 
 optri_status_t optri_triangulate(int n_views, const double P_pix[][3][4],

@@ -158,7 +158,8 @@ static void swap_rows(int len, double *x, double *y)
 
 /*
  * One-sided Jacobi on the k columns W[0..k-1] (each of length len >= k),
- * accumulating the rotations in the columns Vt[0..k-1] of V (length k).
+ * accumulating the rotations in the columns Vt[0..k-1] of V, of length kv:
+ * k, or 0 when the caller wants no V (a third of the work saved).
  *
  * A pair (p, q) is rotated when
  *   |w_p . w_q| > tol * ||w_p|| * ||w_q||,
@@ -186,7 +187,7 @@ static void swap_rows(int len, double *x, double *y)
  * Returns the number of sweeps done (the last one rotated nothing), or
  * OPTRI_SVD_MAX_SWEEPS + 1 if the cap was reached.
  */
-static int hestenes(int len, int k, double W[NMAX][NMAX], double Vt[NMAX][NMAX])
+static int hestenes(int len, int k, int kv, double W[NMAX][NMAX], double Vt[NMAX][NMAX])
 {
     const double tol = sqrt((double)len) * DBL_EPSILON;
     double d[NMAX], nrm[NMAX];
@@ -204,11 +205,14 @@ static int hestenes(int len, int k, double W[NMAX][NMAX], double Vt[NMAX][NMAX])
                 big = d[q] > d[big] ? q : big;
             }
             if (big != p) {
-                double t;
+                double t = d[p];
+                d[p] = d[big];
+                d[big] = t;
+                t = nrm[p];
+                nrm[p] = nrm[big];
+                nrm[big] = t;
                 swap_rows(len, W[p], W[big]);
-                swap_rows(k, Vt[p], Vt[big]);
-                t = d[p], d[p] = d[big], d[big] = t;
-                t = nrm[p], nrm[p] = nrm[big], nrm[big] = t;
+                swap_rows(kv, Vt[p], Vt[big]);
             }
             for (q = p + 1; q < k; ++q) {
                 double apq, c, s;
@@ -223,7 +227,7 @@ static int hestenes(int len, int k, double W[NMAX][NMAX], double Vt[NMAX][NMAX])
                 if (fabs(apq) > tol * nrm[p] * nrm[q]) {
                     (void)rotation(d[p], d[q], apq, &c, &s);
                     rotate_rows_norms(len, W[p], W[q], c, s, &d[p], &d[q]);
-                    rotate_rows(k, Vt[p], Vt[q], c, s);
+                    rotate_rows(kv, Vt[p], Vt[q], c, s);
                     nrm[p] = sqrt(d[p]);
                     nrm[q] = sqrt(d[q]);
                     rotated = 1;
@@ -237,8 +241,11 @@ static int hestenes(int len, int k, double W[NMAX][NMAX], double Vt[NMAX][NMAX])
     return OPTRI_SVD_MAX_SWEEPS + 1;
 }
 
-/* perm[0..k-1] := indices of s sorted by descending value (insertion sort:
- * k <= 16, and Jacobi output is often nearly sorted already). */
+/* perm[0..k-1] := indices of s sorted by descending value.  Insertion sort:
+ * k <= 16, and the input is often sorted already (after a converged
+ * hestenes(), whose last sweep's pivoting is a full selection sort), so
+ * this costs k - 1 comparisons then; it is what guarantees the order after
+ * OPTRI_NOT_CONVERGED and for the eigenvalues of jacobi_sym(). */
 static void sort_descending(int k, const double *s, int *perm)
 {
     int i, j;
@@ -348,7 +355,8 @@ optri_status_t optri_svd(int m, int n, const double *A, double *U, double *S, do
         }
     }
 
-    sweeps = hestenes(len, k, W, Vt);
+    /* V_B is only needed for V_A (B = A) or U_A (B = A^T). */
+    sweeps = hestenes(len, k, (wide ? U : V) != NULL ? k : 0, W, Vt);
 
     /* The singular values are the column norms, recomputed after the last
      * rotation; the left vectors are the normalised columns. */
@@ -450,7 +458,8 @@ optri_status_t optri_pinv_rank(int m, int n, const double *A, int k, double *Api
 
 /*
  * Cyclic two-sided Jacobi on the full symmetric matrix a (n x n), with the
- * rotations accumulated in the columns Vt[0..n-1] of V.
+ * rotations accumulated in the columns Vt[0..n-1] of V, of length nv (n, or
+ * 0 when no V is wanted).
  *
  * Pair (p, q) is rotated when |a_pq| > tol * sqrt(|a_pp|) * sqrt(|a_qq|):
  * the relative test of Demmel & Veselic, which for a positive definite
@@ -460,20 +469,26 @@ optri_status_t optri_pinv_rank(int m, int n, const double *A, int k, double *Api
  * floor to respect and tol = eps.  The floor DBL_MIN keeps zero diagonals
  * (indefinite or zero matrices) from asking for off-diagonals below the
  * underflow threshold.  Written so that NaN makes the test false.
+ * sqrt(|a_jj|) is cached in rt[j], since only two diagonal entries change
+ * per rotation.
  *
  * Returns the number of sweeps, or OPTRI_SVD_MAX_SWEEPS + 1 at the cap.
  */
-static int jacobi_sym(int n, double a[NMAX][NMAX], double Vt[NMAX][NMAX])
+static int jacobi_sym(int n, int nv, double a[NMAX][NMAX], double Vt[NMAX][NMAX])
 {
     const double tol = DBL_EPSILON;
-    int sweep;
+    double rt[NMAX];
+    int sweep, j;
+    for (j = 0; j < n; ++j) {
+        rt[j] = sqrt(fabs(a[j][j]));
+    }
     for (sweep = 1; sweep <= OPTRI_SVD_MAX_SWEEPS; ++sweep) {
         int rotated = 0;
         int p, q, r;
         for (p = 0; p < n - 1; ++p) {
             for (q = p + 1; q < n; ++q) {
                 double apq = a[p][q];
-                double thr = tol * sqrt(fabs(a[p][p])) * sqrt(fabs(a[q][q]));
+                double thr = tol * rt[p] * rt[q];
                 double c, s, t;
                 thr = thr > DBL_MIN ? thr : DBL_MIN;
                 if (fabs(apq) > thr) {
@@ -485,6 +500,8 @@ static int jacobi_sym(int n, double a[NMAX][NMAX], double Vt[NMAX][NMAX])
                     a[q][q] += t * apq;
                     a[p][q] = 0.0;
                     a[q][p] = 0.0;
+                    rt[p] = sqrt(fabs(a[p][p]));
+                    rt[q] = sqrt(fabs(a[q][q]));
                     /* Rows and columns p, q together, keeping a symmetric. */
                     for (r = 0; r < n; ++r) {
                         double g, h;
@@ -496,7 +513,7 @@ static int jacobi_sym(int n, double a[NMAX][NMAX], double Vt[NMAX][NMAX])
                         a[r][p] = a[p][r] = c * g - s * h;
                         a[r][q] = a[q][r] = s * g + c * h;
                     }
-                    rotate_rows(n, Vt[p], Vt[q], c, s);
+                    rotate_rows(nv, Vt[p], Vt[q], c, s);
                     rotated = 1;
                 }
             }
@@ -552,7 +569,7 @@ optri_status_t optri_symeig(int n, const double *A, double *w, double *V)
         }
     }
 
-    sweeps = jacobi_sym(n, a, Vt);
+    sweeps = jacobi_sym(n, V != NULL ? n : 0, a, Vt);
 
     for (i = 0; i < n; ++i) {
         d[i] = a[i][i];

@@ -77,13 +77,18 @@ typedef enum optri_solver {
  * what you need. */
 typedef struct optri_options {
     optri_method_t method;  /* default OPTRI_METHOD_OPTIMAL                  */
-    optri_solver_t solver;  /* default OPTRI_SOLVER_PAPER                    */
+    optri_solver_t solver;  /* default OPTRI_SOLVER_FAST                     */
     int max_iterations;     /* correction iterations, default 50, >= 1      */
     /* Stop when |E - E_prev| <= tol * E_prev (E in any unit).  The default
      * 1e-12 is four orders above rounding: the iteration converges
      * quadratically, so one step past the paper's absolute 1e-10 already
      * lands here, and E is then exact to about 12 digits. */
     double tol;
+    /* Batch calls only: worker threads, default 1; 0 means one per online
+     * CPU.  Each thread takes a contiguous share of the points.  Ignored
+     * (one thread) when optri is built without threads
+     * (OPTRI_WITH_THREADS=OFF), e.g. for bare-metal targets. */
+    int n_threads;
 } optri_options_t;
 
 /* The defaults described above. */
@@ -111,6 +116,8 @@ typedef struct optri_rig {
     /* Camera centres: unit null vectors of P, in the world frame
      * (C[k][3] = 0 for a camera at infinity). */
     double C[OPTRI_MAX_VIEWS][4];
+    /* Largest distance between two finite camera centres (world units). */
+    double baseline;
     /* Non-zero when some camera centres coincide: no point is determined. */
     int degenerate;
     /* Index of the camera that made optri_rig_init() fail, or -1. */
@@ -177,6 +184,8 @@ optri_status_t optri_rig_triangulate(const optri_rig_t *rig,
  * @param[in]  x_pix  n * rig->n_views points: point i, view k is
  *                    x_pix[i * n_views + k].
  * @param[out] res    n results.
+ * Threads (opt->n_threads) are started and joined inside the call; the
+ * results do not depend on their number.  No memory is allocated per point.
  * @return OPTRI_OK when the arguments are valid (each point's outcome is in
  *         its res[i].status), else the caller error (nothing written).
  */

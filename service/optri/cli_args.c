@@ -1,0 +1,221 @@
+/*
+ * cli_args.c -- getopt_long() over `optri triangulate ...`.
+ */
+#include "cli_args.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Long-only options get codes outside the character range. */
+enum {
+    OPT_F0 = 256,
+    OPT_THREADS,
+    OPT_NO_PROGRESS,
+    OPT_VERSION
+};
+
+void cli_args_usage(FILE *fp)
+{
+    fprintf(fp,
+            "Usage: optri triangulate --camera P0.txt --camera P1.txt [--camera P2.txt]\n"
+            "                         [--method optimal|linear] [--f0 %g] [-o out.csv]\n"
+            "                         [points.txt]\n"
+            "       optri --help | --version\n"
+            "\n"
+            "Triangulate point tracks seen by calibrated cameras: two or three views\n"
+            "for the optimal method, up to %d for the linear one.\n"
+            "\n"
+            "Options:\n"
+            "  -c, --camera FILE  a 3x4 pixel projection matrix, three lines of four\n"
+            "                     numbers (Oxford VGG .P format); one per view, in the\n"
+            "                     order of the point columns\n"
+            "  -m, --method NAME  optimal: maximum likelihood, optimal correction\n"
+            "                     (default); linear: homogeneous least squares (DLT)\n"
+            "      --f0 VALUE     scale constant, about the image size in pixels\n"
+            "                     (default %g); the results do not depend on it\n"
+            "  -o, --output FILE  write the CSV to FILE (default, or \"-\": standard output)\n"
+            "      --threads N    worker threads (default 1; 0: one per CPU); the output\n"
+            "                     does not depend on N\n"
+            "      --no-progress  never show the progress bar (it is shown only when\n"
+            "                     standard error is a terminal and the input is large)\n"
+            "  -h, --help         print this help and exit\n"
+            "      --version      print the version and exit\n"
+            "\n"
+            "Input: points.txt, or standard input when it is absent or \"-\".  One track\n"
+            "per line: x y for each view in --camera order, in pixels, separated by\n"
+            "white space or commas.  Lines starting with '#' and blank lines are skipped.\n"
+            "\n"
+            "Output: CSV, header X,Y,Z,err_px2,iterations,status,x0,y0,x1,y1,... and one\n"
+            "row per track in input order.  err_px2 is the squared pixel distance from\n"
+            "the observed to the corrected points x0,y0,..., summed over views; status is\n"
+            "ok, not_converged, behind_camera, degenerate or bad_input.  A line that is\n"
+            "not a track (wrong count, not a number, NaN, Inf, empty field) gets\n"
+            "bad_input and NaN values.\n"
+            "\n"
+            "Exit status: 0 every track answered (some may be bad_input); 1 a read or\n"
+            "write error; 2 a usage error, or a camera, points or output file that\n"
+            "cannot be used.\n",
+            OPTRI_DEFAULT_F0, OPTRI_MAX_VIEWS, OPTRI_DEFAULT_F0);
+}
+
+static void usage_error(FILE *err, const char *what, const char *arg)
+{
+    if (arg != NULL) {
+        fprintf(err, "optri: %s: '%s'\n", what, arg);
+    } else {
+        fprintf(err, "optri: %s\n", what);
+    }
+    fprintf(err, "\n");
+    cli_args_usage(err);
+}
+
+static int parse_threads(const char *text, int *n)
+{
+    char *end;
+    long v = strtol(text, &end, 10);
+    /* 1024: far above any core count, and keeps a typo from asking the
+     * library for millions of threads. */
+    if (end == text || *end != '\0' || v < 0 || v > 1024) {
+        return -1;
+    }
+    *n = (int)v;
+    return 0;
+}
+
+static int parse_f0(const char *text, double *f0)
+{
+    char *end;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0' || !isfinite(v) || !(v > 0.0)) {
+        return -1;
+    }
+    *f0 = v;
+    return 0;
+}
+
+cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE *out, FILE *err)
+{
+    static const struct option long_options[] = {
+        {"camera", required_argument, NULL, 'c'},
+        {"method", required_argument, NULL, 'm'},
+        {"f0", required_argument, NULL, OPT_F0},
+        {"output", required_argument, NULL, 'o'},
+        {"threads", required_argument, NULL, OPT_THREADS},
+        {"no-progress", no_argument, NULL, OPT_NO_PROGRESS},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, OPT_VERSION},
+        {NULL, 0, NULL, 0}};
+    int opt;
+
+    args->n_cameras = 0;
+    args->method = OPTRI_METHOD_OPTIMAL;
+    args->f0 = OPTRI_DEFAULT_F0;
+    args->output_path = NULL;
+    args->input_path = NULL;
+    args->progress = 1;
+    args->n_threads = 1;
+
+    if (argc < 2) {
+        usage_error(err, "no command given", NULL);
+        return CLI_ARGS_USAGE_ERROR;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        cli_args_usage(out);
+        return CLI_ARGS_DONE;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        fprintf(out, "optri %d.%d.%d\n", OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR,
+                OPTRI_VERSION_PATCH);
+        return CLI_ARGS_DONE;
+    }
+    if (strcmp(argv[1], "triangulate") != 0) {
+        usage_error(err, "unknown command", argv[1]);
+        return CLI_ARGS_USAGE_ERROR;
+    }
+
+    /* Parse after the command: argv[1] plays the role of argv[0].  The
+     * leading ':' makes a missing value its own case; opterr = 0 because
+     * getopt's own messages would be prefixed with "triangulate:". */
+    argc -= 1;
+    argv += 1;
+    opterr = 0;
+    optind = 1;
+    while ((opt = getopt_long(argc, argv, ":c:m:o:h", long_options, NULL)) != -1) {
+        switch (opt) {
+        case 'c':
+            if (args->n_cameras == OPTRI_MAX_VIEWS) {
+                char what[64];
+                snprintf(what, sizeof what, "more than %d --camera options; the extra one is",
+                         OPTRI_MAX_VIEWS);
+                usage_error(err, what, optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            args->camera_paths[args->n_cameras++] = optarg;
+            break;
+        case 'm':
+            if (strcmp(optarg, "optimal") == 0) {
+                args->method = OPTRI_METHOD_OPTIMAL;
+            } else if (strcmp(optarg, "linear") == 0) {
+                args->method = OPTRI_METHOD_LINEAR;
+            } else {
+                usage_error(err, "--method must be optimal or linear, not", optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            break;
+        case OPT_F0:
+            if (parse_f0(optarg, &args->f0) != 0) {
+                usage_error(err, "--f0 must be a finite number > 0, not", optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            break;
+        case OPT_THREADS:
+            if (parse_threads(optarg, &args->n_threads) != 0) {
+                usage_error(err, "--threads must be a whole number from 0 to 1024, not", optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            break;
+        case 'o':
+            args->output_path = strcmp(optarg, "-") == 0 ? NULL : optarg;
+            break;
+        case OPT_NO_PROGRESS:
+            args->progress = 0;
+            break;
+        case 'h':
+            cli_args_usage(out);
+            return CLI_ARGS_DONE;
+        case OPT_VERSION:
+            fprintf(out, "optri %d.%d.%d\n", OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR,
+                    OPTRI_VERSION_PATCH);
+            return CLI_ARGS_DONE;
+        case ':':
+            usage_error(err, "option needs a value", argv[optind - 1]);
+            return CLI_ARGS_USAGE_ERROR;
+        default:
+            usage_error(err, "unknown option", argv[optind - 1]);
+            return CLI_ARGS_USAGE_ERROR;
+        }
+    }
+
+    if (optind < argc) {
+        args->input_path = strcmp(argv[optind], "-") == 0 ? NULL : argv[optind];
+        optind++;
+    }
+    if (optind < argc) {
+        usage_error(err, "more than one points file given; the extra one is", argv[optind]);
+        return CLI_ARGS_USAGE_ERROR;
+    }
+    if (args->n_cameras < 2) {
+        usage_error(err, "at least two --camera files are needed", NULL);
+        return CLI_ARGS_USAGE_ERROR;
+    }
+    if (args->method == OPTRI_METHOD_OPTIMAL && args->n_cameras > CLI_MAX_VIEWS_OPTIMAL) {
+        usage_error(err,
+                    "the optimal method serves two or three cameras; use --method linear "
+                    "for more",
+                    NULL);
+        return CLI_ARGS_USAGE_ERROR;
+    }
+    return CLI_ARGS_RUN;
+}

@@ -1,0 +1,55 @@
+/*
+ * track_stream.h -- the CLI's pipeline: read tracks, triangulate them with
+ * the batch API in chunks of TRACK_STREAM_CHUNK, write one CSV row per track
+ * in input order.  Memory stays bounded whatever the input size.
+ */
+#ifndef OPTRI_SERVICE_TRACK_STREAM_H
+#define OPTRI_SERVICE_TRACK_STREAM_H
+
+#include <stdio.h>
+
+#include "optri/optri.h"
+#include "progress.h"
+
+/* Tracks per batch call: big enough to make the call overhead vanish, small
+ * enough (about 0.7 MiB of results) to stay in cache-friendly memory. */
+#define TRACK_STREAM_CHUNK 4096
+
+typedef enum track_stream_outcome {
+    TRACK_STREAM_OK = 0,
+    TRACK_STREAM_READ_ERROR, /* the input could not be read: errno in stats */
+    TRACK_STREAM_NO_MEMORY,  /* the chunk buffers could not be allocated */
+    TRACK_STREAM_BATCH_ERROR /* the library refused a batch: stats.batch_status;
+                                its rows were written as bad_input            */
+} track_stream_outcome_t;
+
+typedef struct track_stream_stats {
+    long tracks;                   /* rows written */
+    unsigned long long bytes_read; /* input bytes consumed */
+    long by_status[5];             /* ok, not_converged, behind_camera,
+                                      degenerate, bad_input                  */
+    long first_bad_line;           /* input line of the first bad_input, or 0 */
+    char first_bad_reason[128];    /* why that line is bad */
+    int read_errno;                /* for TRACK_STREAM_READ_ERROR */
+    optri_status_t batch_status;   /* for TRACK_STREAM_BATCH_ERROR */
+} track_stream_stats_t;
+
+/* Index into by_status of a status word's column. */
+int track_stream_status_index(optri_status_t s);
+
+/*
+ * Header, then one row per track of in.  Stops at the end of in or at a read
+ * error; a refused batch does not stop it.
+ *
+ * @param[in]  rig       from optri_rig_init(); its view count sets the
+ *                       columns.
+ * @param[in]  opt       options for every track.
+ * @param[in]  in, out   the points and the CSV (neither is closed).
+ * @param[in]  progress  updated after every chunk.
+ * @param[out] stats     counts, and the details of a failure.
+ */
+track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_options_t *opt,
+                                        FILE *in, FILE *out, progress_t *progress,
+                                        track_stream_stats_t *stats);
+
+#endif /* OPTRI_SERVICE_TRACK_STREAM_H */
