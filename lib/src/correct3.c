@@ -115,26 +115,38 @@ static optri_status_t step_normal(const double J[9][6], const double Fh[9], doub
  *    solving it against the right-hand side with its u4 part removed gives
  *    exactly sum_{k<=3} u_k u_k^T F^ / w_k = (M)_3^+ F^.
  */
-static double det3(double a, double b, double c, double d, double e, double f, double g, double h,
-                   double i)
+/* adj(M) = det(M) M^-1 of a 4x4 matrix, by the Laplace expansion along the
+ * top and bottom row pairs: twelve 2x2 minors, each reused four times. */
+static void adjugate4(const double m[4][4], double a[4][4])
 {
-    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
-}
-
-static void adjugate4_sym(const double M[4][4], double A[4][4])
-{
-    for (int r = 0; r < 4; ++r)
-        for (int c = r; c < 4; ++c) {
-            double m[9];
-            int t = 0;
-            for (int i = 0; i < 4; ++i)
-                if (i != c)
-                    for (int j = 0; j < 4; ++j)
-                        if (j != r)
-                            m[t++] = M[i][j];
-            const double v = det3(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]);
-            A[r][c] = A[c][r] = ((r + c) % 2) ? -v : v;
-        }
+    const double s0 = m[0][0] * m[1][1] - m[1][0] * m[0][1];
+    const double s1 = m[0][0] * m[1][2] - m[1][0] * m[0][2];
+    const double s2 = m[0][0] * m[1][3] - m[1][0] * m[0][3];
+    const double s3 = m[0][1] * m[1][2] - m[1][1] * m[0][2];
+    const double s4 = m[0][1] * m[1][3] - m[1][1] * m[0][3];
+    const double s5 = m[0][2] * m[1][3] - m[1][2] * m[0][3];
+    const double c5 = m[2][2] * m[3][3] - m[3][2] * m[2][3];
+    const double c4 = m[2][1] * m[3][3] - m[3][1] * m[2][3];
+    const double c3 = m[2][1] * m[3][2] - m[3][1] * m[2][2];
+    const double c2 = m[2][0] * m[3][3] - m[3][0] * m[2][3];
+    const double c1 = m[2][0] * m[3][2] - m[3][0] * m[2][2];
+    const double c0 = m[2][0] * m[3][1] - m[3][0] * m[2][1];
+    a[0][0] = m[1][1] * c5 - m[1][2] * c4 + m[1][3] * c3;
+    a[0][1] = -m[0][1] * c5 + m[0][2] * c4 - m[0][3] * c3;
+    a[0][2] = m[3][1] * s5 - m[3][2] * s4 + m[3][3] * s3;
+    a[0][3] = -m[2][1] * s5 + m[2][2] * s4 - m[2][3] * s3;
+    a[1][0] = -m[1][0] * c5 + m[1][2] * c2 - m[1][3] * c1;
+    a[1][1] = m[0][0] * c5 - m[0][2] * c2 + m[0][3] * c1;
+    a[1][2] = -m[3][0] * s5 + m[3][2] * s2 - m[3][3] * s1;
+    a[1][3] = m[2][0] * s5 - m[2][2] * s2 + m[2][3] * s1;
+    a[2][0] = m[1][0] * c4 - m[1][1] * c2 + m[1][3] * c0;
+    a[2][1] = -m[0][0] * c4 + m[0][1] * c2 - m[0][3] * c0;
+    a[2][2] = m[3][0] * s4 - m[3][1] * s2 + m[3][3] * s0;
+    a[2][3] = -m[2][0] * s4 + m[2][1] * s2 - m[2][3] * s0;
+    a[3][0] = -m[1][0] * c3 + m[1][1] * c1 - m[1][2] * c0;
+    a[3][1] = m[0][0] * c3 - m[0][1] * c1 + m[0][2] * c0;
+    a[3][2] = -m[3][0] * s3 + m[3][1] * s1 - m[3][2] * s0;
+    a[3][3] = m[2][0] * s3 - m[2][1] * s1 + m[2][2] * s0;
 }
 
 /* Solve the SPD 4x4 system K y = b by Cholesky; 0 if K is not positive. */
@@ -180,7 +192,7 @@ static optri_status_t step_fast(const double J[4][6], const double Fh[4], double
                 s += J[a][c] * J[b][c];
             M[a][b] = M[b][a] = s;
         }
-    adjugate4_sym(M, A);
+    adjugate4(M, A);
     int best = 0;
     for (int i = 1; i < 4; ++i)
         if (A[i][i] > A[best][best])

@@ -44,17 +44,15 @@ optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2],
     return st;
 }
 
-/* Row r of the eq. 40 system of one view, scaled to unit length. */
-static void plane_row(const double P[3][4], double u, int r, double out[4])
+/* Row r of the eq. 40 system of one view; returns its squared length. */
+static double plane_row(const double P[3][4], double u, int r, double out[4])
 {
     double s = 0.0;
     for (int c = 0; c < 4; ++c) {
         out[c] = u * P[2][c] - P[r][c];
         s += out[c] * out[c];
     }
-    s = s > 0.0 ? 1.0 / sqrt(s) : 0.0;
-    for (int c = 0; c < 4; ++c)
-        out[c] *= s;
+    return s;
 }
 
 /* The vector orthogonal to three 4-vectors: signed 3x3 minors. */
@@ -73,23 +71,25 @@ double optri_intersect2(const double P0[3][4], const double P1[3][4], const doub
                         const double x1[2], double Xh[4])
 {
     double a[4], b[4], c[4], d[4], Xa[4], Xb[4];
-    plane_row(P0, x0[0], 0, a);
-    plane_row(P0, x0[1], 1, b);
-    plane_row(P1, x1[0], 0, c);
-    plane_row(P1, x1[1], 1, d);
+    const double ab = plane_row(P0, x0[0], 0, a) * plane_row(P0, x0[1], 1, b);
+    const double nc = plane_row(P1, x1[0], 0, c), nd = plane_row(P1, x1[1], 1, d);
     cross4(a, b, c, Xa);
     cross4(a, b, d, Xb);
     double na = 0.0, nb = 0.0;
     for (int k = 0; k < 4; ++k)
         na += Xa[k] * Xa[k], nb += Xb[k] * Xb[k];
-    const double *X = na >= nb ? Xa : Xb;
-    const double n = sqrt(na >= nb ? na : nb);
-    if (!(n > 0.0))
+    /* |cross4(a, b, c)| / (|a| |b| |c|) is the volume spanned by the three
+     * unit planes: compare the squares, so that no row needs a sqrt. */
+    const double ca = ab * nc > 0.0 ? na / (ab * nc) : 0.0;
+    const double cb = ab * nd > 0.0 ? nb / (ab * nd) : 0.0;
+    const double *X = ca >= cb ? Xa : Xb;
+    const double cond2 = ca >= cb ? ca : cb;
+    if (!(cond2 > 0.0))
         return 0.0;
-    const double s = (X[3] < 0.0 ? -1.0 : 1.0) / n;
+    const double s = (X[3] < 0.0 ? -1.0 : 1.0) / sqrt(ca >= cb ? na : nb);
     for (int k = 0; k < 4; ++k)
         Xh[k] = s * X[k];
-    return n;
+    return sqrt(cond2);
 }
 
 double optri_project(const double P[3][4], const double Xh[4], double x[2])

@@ -132,10 +132,11 @@ optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[
     return rig->degenerate ? OPTRI_DEGENERATE : OPTRI_OK;
 }
 
-static void fill_nan(optri_result_t *res, optri_status_t st)
+/* NaN everywhere from view `from` on (0: the whole result). */
+static void fill_nan(optri_result_t *res, optri_status_t st, int from)
 {
     res->X_world[0] = res->X_world[1] = res->X_world[2] = NAN;
-    for (int k = 0; k < OPTRI_MAX_VIEWS; ++k)
+    for (int k = from; k < OPTRI_MAX_VIEWS; ++k)
         res->x_corr_pix[k][0] = res->x_corr_pix[k][1] = NAN;
     res->err_px2 = NAN;
     res->iterations = 0;
@@ -218,7 +219,14 @@ static double point_from_corrected(const optri_rig_t *rig, const double xn[][2],
      * to 1e-20 absolute (1e-14 px^2 at f0 = 600), the rounding floor of a
      * noise-free point. */
     *consistent = E <= E_corr * (1.0 + 1e-6) + 1e-20;
-    optri_refine_point(n, rig->P, xn, Xh, &E);
+    /* Two consistent views with well separated rays need no polish: X lies
+     * on ray 0 and on a plane of ray 1 exactly, and the epipolar constraint
+     * puts the rest of x^1 on it too.  Rays within ~3 degrees (cond < 0.05:
+     * forward motion, far points) leave X, and so E, less exact than the
+     * 1e-9 we promise; with three views the third ray meets only to the
+     * precision of the trilinear fit.  Gauss-Newton on X restores both. */
+    if (n > 2 || !*consistent || best < 0.05)
+        optri_refine_point(n, rig->P, xn, Xh, &E);
     return E;
 }
 
@@ -330,21 +338,23 @@ optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const optri_options
     if (!opt)
         opt = &def;
     if (!rig || !x_pix) {
-        fill_nan(res, OPTRI_ERR_NULL);
+        fill_nan(res, OPTRI_ERR_NULL, 0);
         return OPTRI_ERR_NULL;
     }
     if (!optri_options_valid(opt)) {
-        fill_nan(res, OPTRI_ERR_OPTION);
+        fill_nan(res, OPTRI_ERR_OPTION, 0);
         return OPTRI_ERR_OPTION;
     }
     if (rig->n_views < 2 || rig->n_views > OPTRI_MAX_VIEWS) {
-        fill_nan(res, OPTRI_ERR_SIZE);
+        fill_nan(res, OPTRI_ERR_SIZE, 0);
         return OPTRI_ERR_SIZE;
     }
-    fill_nan(res, OPTRI_OK);
+    /* Views past n_views are NaN in every result; the rest is written by
+     * finish() or, on bad input, here. */
+    fill_nan(res, OPTRI_OK, rig->n_views);
     for (int k = 0; k < rig->n_views; ++k)
         if (!isfinite(x_pix[k][0]) || !isfinite(x_pix[k][1])) {
-            res->status = OPTRI_ERR_NONFINITE;
+            fill_nan(res, OPTRI_ERR_NONFINITE, 0);
             return OPTRI_ERR_NONFINITE;
         }
     if (opt->method == OPTRI_METHOD_LINEAR) {
@@ -375,7 +385,7 @@ optri_status_t optri_triangulate(int n_views, const double P_pix[][3][4],
     optri_rig_t rig;
     optri_status_t st = optri_rig_init(&rig, n_views, P_pix, OPTRI_DEFAULT_F0);
     if (st < 0) {
-        fill_nan(res, st);
+        fill_nan(res, st, 0);
         return st;
     }
     return optri_rig_triangulate(&rig, opt, x_pix, res);
