@@ -24,8 +24,8 @@ extern "C" {
 /* Largest row or column count accepted by the general routines. */
 #define OPTRI_SVD_MAX 16
 
-/* Sweep cap.  A well-scaled 9x9 needs 6-8 sweeps; 60 only ever matters for
- * NaN-free pathological input, and guarantees termination. */
+/* Sweep cap.  A 9x9 needs 6-7 sweeps (up to 9 when rank-deficient); 60
+ * only ever matters for pathological input, and guarantees termination. */
 #define OPTRI_SVD_MAX_SWEEPS 60
 
 /*
@@ -39,11 +39,15 @@ extern "C" {
  * @param[out] S     k singular values, descending, >= 0.
  * @param[out] V     n*k row-major; orthonormal columns.  May be NULL.
  *
- * The input is scaled by max|a_ij| first, so that neither overflow nor
- * underflow can occur in the rotations, and scaled back at the end.
+ * The input is scaled by a power of two near max|a_ij| first (exact), so that
+ * neither overflow nor underflow can occur in the rotations, and scaled back
+ * at the end.  Singular values below about 1.5e-154 * max|a_ij| come out as
+ * exactly 0: their squared column norms underflow, and rotating such columns
+ * would never converge.
  *
  * @return OPTRI_OK; OPTRI_ERR_NULL (A or S NULL); OPTRI_ERR_SIZE (m or n out of
- *         range); OPTRI_ERR_NONFINITE (A holds NaN/Inf: outputs are NaN);
+ *         range: the outputs are not touched, as their sizes are unknown);
+ *         OPTRI_ERR_NONFINITE (A holds NaN/Inf: outputs are NaN);
  *         OPTRI_NOT_CONVERGED (sweep cap reached: outputs hold the last
  *         iterate, still a valid, if less accurate, factorisation).
  */
