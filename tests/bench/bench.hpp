@@ -1,0 +1,33 @@
+/*
+ * bench.hpp -- the two parts of optri_bench: synthetic points (the issue's
+ * targets) and the Oxford Model House tracks (real data).
+ */
+#ifndef OPTRI_BENCH_BENCH_HPP
+#define OPTRI_BENCH_BENCH_HPP
+
+#include <cstddef>
+#include <string>
+
+namespace optri_bench
+{
+
+struct Options {
+    size_t points = 100000;      // synthetic points per contender run
+    size_t slow_points = 10000;  // OPTRI_SOLVER_PAPER and _NORMAL: 10-40x slower, fewer points
+    int reps = 7;                // timed repetitions (after one warm-up)
+    double sigma = 1.0;          // pixel noise, per coordinate
+    size_t house_points = 30000; // house observations per timed run (tracks x calls)
+    std::string house_dir;       // empty: skip the house part
+    bool strict = false;         // exit status 1 when a target fails
+};
+
+/* Runs, prints and returns the number of targets that failed. */
+int run_synthetic(const Options &o);
+
+/* Runs and prints the Model House part; false (after a message) if the
+ * data cannot be read. */
+bool run_house(const Options &o);
+
+} // namespace optri_bench
+
+#endif
