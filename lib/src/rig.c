@@ -133,9 +133,54 @@ optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[
 }
 
 /* NaN everywhere from view `from` on (0: the whole result). */
+optri_status_t optri_rig_init_fundamental(optri_rig_t *rig, const double F_pix[3][3], double f0)
+{
+    if (!rig || !F_pix)
+        return OPTRI_ERR_NULL;
+    memset(rig, 0, sizeof *rig);
+    rig->bad_camera = -1;
+    if (!(f0 > 0.0) || !isfinite(f0))
+        return OPTRI_ERR_OPTION;
+    /* F in f0-scaled units, D F D with D = diag(f0, f0, 1), where its entries
+     * are of one order and the rank-2 projection is meaningful. */
+    double Fn[3][3], U[3][3], S[3], V[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            if (!isfinite(F_pix[i][j]))
+                return OPTRI_ERR_NONFINITE;
+            Fn[i][j] = F_pix[i][j] * (i < 2 ? f0 : 1.0) * (j < 2 ? f0 : 1.0);
+        }
+    if (optri_svd(3, 3, &Fn[0][0], &U[0][0], S, &V[0][0]) < 0 || !(S[1] > 1e-12 * S[0]))
+        return OPTRI_ERR_CAMERA;
+    /* Closest rank-2 matrix (scaled to s1 = 1), and its left null vector e0:
+     * the epipole of view 0. */
+    double F2[3][3], e[3] = {U[0][2], U[1][2], U[2][2]};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            F2[i][j] = (U[i][0] * V[j][0] + U[i][1] * V[j][1] * (S[1] / S[0]));
+    const double ex[3][3] = {{0.0, -e[2], e[1]}, {e[2], 0.0, -e[0]}, {-e[1], e[0], 0.0}};
+    double P_pix[2][3][4];
+    for (int i = 0; i < 3; ++i) {
+        const double d = i < 2 ? f0 : 1.0; /* back to pixels: diag(f0, f0, 1) P */
+        for (int j = 0; j < 3; ++j) {
+            double m = e[i] * e[j];
+            for (int k = 0; k < 3; ++k)
+                m += ex[i][k] * F2[k][j];
+            P_pix[0][i][j] = d * m;
+            P_pix[1][i][j] = d * (i == j ? 1.0 : 0.0);
+        }
+        P_pix[0][i][3] = d * e[i];
+        P_pix[1][i][3] = 0.0;
+    }
+    optri_status_t st = optri_rig_init(rig, 2, (const double(*)[3][4])P_pix, f0);
+    rig->projective = 1;
+    return st == OPTRI_OK ? OPTRI_OK : OPTRI_ERR_CAMERA;
+}
+
 static void fill_nan(optri_result_t *res, optri_status_t st, int from)
 {
     res->X_world[0] = res->X_world[1] = res->X_world[2] = NAN;
+    res->X_h[0] = res->X_h[1] = res->X_h[2] = res->X_h[3] = NAN;
     for (int k = from; k < OPTRI_MAX_VIEWS; ++k)
         res->x_corr_pix[k][0] = res->x_corr_pix[k][1] = NAN;
     res->err_px2 = NAN;
@@ -168,6 +213,12 @@ static optri_status_t finish(const optri_rig_t *rig, const double x_pix[][2], co
                              optri_status_t st, optri_result_t *res)
 {
     const int n = rig->n_views;
+    double nrm = 0.0;
+    for (int c = 0; c < 4; ++c)
+        nrm += Xh[c] * Xh[c];
+    nrm = (Xh[3] < 0.0 ? -1.0 : 1.0) / sqrt(nrm);
+    for (int c = 0; c < 4; ++c)
+        res->X_h[c] = Xh[c] * nrm;
     for (int c = 0; c < 3; ++c)
         res->X_world[c] = Xh[c] / Xh[3];
     res->err_px2 = 0.0;
@@ -178,8 +229,12 @@ static optri_status_t finish(const optri_rig_t *rig, const double x_pix[][2], co
         res->err_px2 += du * du + dv * dv;
     }
     if (st == OPTRI_OK) {
-        if (!isfinite(res->X_world[0]) || !isfinite(res->X_world[1]) ||
-            !isfinite(res->X_world[2]) || !isfinite(res->err_px2) || at_infinity(rig, Xh))
+        if (!isfinite(res->err_px2))
+            st = OPTRI_DEGENERATE;
+        else if (rig->projective)
+            ; /* a projective frame has no depth and no metric infinity */
+        else if (!isfinite(res->X_world[0]) || !isfinite(res->X_world[1]) ||
+                 !isfinite(res->X_world[2]) || at_infinity(rig, Xh))
             st = OPTRI_DEGENERATE;
         else
             st = optri_cheirality(n, rig->P, rig->depth_sign, Xh);
@@ -195,7 +250,8 @@ static optri_status_t finish(const optri_rig_t *rig, const double x_pix[][2], co
  * converge onto a spurious component of the variety where all nine F_pq
  * vanish but the rays do not meet. */
 static double point_from_corrected(const optri_rig_t *rig, const double xn[][2],
-                                   const double xh[][2], double Xh[4], int *consistent)
+                                   const double xh[][2], int settled, double Xh[4],
+                                   int *consistent)
 {
     const int n = rig->n_views;
     double E_corr = 0.0;
@@ -224,8 +280,10 @@ static double point_from_corrected(const optri_rig_t *rig, const double xn[][2],
      * puts the rest of x^1 on it too.  Rays within ~3 degrees (cond < 0.05:
      * forward motion, far points) leave X, and so E, less exact than the
      * 1e-9 we promise; with three views the third ray meets only to the
-     * precision of the trilinear fit.  Gauss-Newton on X restores both. */
-    if (n > 2 || !*consistent || best < 0.05)
+     * precision of the trilinear fit; and a correction that ran long or
+     * hit the cap (gross outliers converge slowly) is not at its fixed
+     * point.  Gauss-Newton on X restores all of these. */
+    if (n > 2 || !*consistent || best < 0.05 || !settled)
         optri_refine_point(n, rig->P, xn, Xh, &E);
     return E;
 }
@@ -295,8 +353,8 @@ static optri_status_t triangulate_optimal(const optri_rig_t *rig, const optri_op
     int consistent = 0;
     double E = INFINITY;
     if (st != OPTRI_DEGENERATE)
-        E = point_from_corrected(rig, (const double(*)[2])xn, (const double(*)[2])xh, Xh,
-                                 &consistent);
+        E = point_from_corrected(rig, (const double(*)[2])xn, (const double(*)[2])xh,
+                                 st == OPTRI_OK && iters <= 6, Xh, &consistent);
     if (n == 3 && (st != OPTRI_OK || !consistent || near_baseline(rig, Xh))) {
         /* The projection did not settle, or may have settled in a local
          * minimum (math.md, "Where the method needs help"): compare with the

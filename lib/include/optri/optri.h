@@ -122,6 +122,11 @@ typedef struct optri_rig {
     int degenerate;
     /* Index of the camera that made optri_rig_init() fail, or -1. */
     int bad_camera;
+    /* Non-zero for a rig made by optri_rig_init_fundamental(): the cameras
+     * are a canonical projective pair, so X_world has no metric meaning and
+     * depth signs (cheirality) are not checked; the corrected points are
+     * exact. */
+    int projective;
 } optri_rig_t;
 
 /*
@@ -145,9 +150,34 @@ typedef struct optri_rig {
 optri_status_t optri_rig_init(optri_rig_t *rig, int n_views,
                               const double P_pix[][3][4], double f0);
 
+/*
+ * Describe a camera pair by its fundamental matrix alone, for optimal
+ * correction of matches (what cv::correctMatches does): the corrected points
+ * of optri_rig_triangulate() on this rig minimise the summed squared pixel
+ * distance to the observed ones subject to x0^T F x1 = 0.
+ *
+ * @param[out] rig    a two-view rig with rig->projective set.
+ * @param[in]  F_pix  pixel fundamental matrix in optri's convention
+ *                    x0^T F x1 = 0 (the transpose of OpenCV's
+ *                    x2^T F x1 = 0).  A rank-3 F (an estimate) is replaced by
+ *                    its closest rank-2 matrix in f0-scaled units.
+ * @param[in]  f0     scale constant (> 0, finite).
+ *
+ * The cameras are the canonical pair of the f0-scaled F (HZ, 9.14):
+ * view 1 is [I | 0] and view 0 is [[e0]_x F + e0 e0^T | e0], e0^T F = 0;
+ * the e0 e0^T term makes its left 3x3 block invertible.
+ *
+ * @return OPTRI_OK; OPTRI_ERR_NULL; OPTRI_ERR_OPTION (bad f0);
+ *         OPTRI_ERR_NONFINITE; OPTRI_ERR_CAMERA (F is zero or of rank < 2).
+ */
+optri_status_t optri_rig_init_fundamental(optri_rig_t *rig, const double F_pix[3][3], double f0);
+
 /* Per-point result out. */
 typedef struct optri_result {
     double X_world[3];   /* the 3-D point, in the frame of the P matrices   */
+    /* The same point, homogeneous and of unit norm, w >= 0: finite even
+     * where X_world is not (a point at infinity has w = 0). */
+    double X_h[4];
     /* Corrected pixel points: the projections of X_world, one per view.   */
     double x_corr_pix[OPTRI_MAX_VIEWS][2];
     double err_px2;      /* sum_k ||x_k - x_corr_k||^2, pixels^2           */

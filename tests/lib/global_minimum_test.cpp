@@ -1,0 +1,457 @@
+/*
+ * global_minimum_test.cpp -- the optimal method returns the global minimum
+ * of the reprojection error, checked against the independent multi-start
+ * Levenberg-Marquardt oracle (tests/support/lm_oracle.h) and, for two
+ * views, against OpenCV's Hartley-Sturm cv::correctMatches.
+ *
+ * Every configuration is a random rig, a random point and Gaussian noise
+ * with sigma log-uniform on [0.1, 10] px (tests/support/scenes.h).  The
+ * claim checked is E_optri <= E_oracle (1 + 1e-9): the oracle's E is an
+ * achievable reprojection error, so a larger E_optri is a missed optimum.
+ * Because a claimed E is only worth something if it is achieved, each
+ * result is also checked to be the reprojection error of the returned
+ * X_world, whose projections are the returned corrected points.
+ */
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include "camera.h"
+#include "lm_oracle.h"
+#include "optri/optri.h"
+#include "optri_calls.h"
+#include "random.h"
+#include "scenes.h"
+
+// Last: check.h defines macros that clash with the C++ library.
+#include "check_util.h"
+
+using namespace optri_test;
+
+namespace
+{
+
+// The claim: never above the oracle by more than 1e-9 relative.  When E is
+// tiny (two views, noise along the epipolar line) relative precision is not
+// available: a corrected point exact to kPixExact moves E by up to
+// 2 sqrt(E) kPixExact.  1e-12 px is about ten ulps of a 1000 px coordinate.
+const double kRelGap = 1e-9;
+const double kPixExact = 1e-12;
+
+bool within_gap(double E, double E_ref)
+{
+    return not_above(E, E_ref, kRelGap, 2.0 * std::sqrt(std::fabs(E_ref)) * kPixExact);
+}
+
+// A returned point must reproduce the returned E and corrected points.
+// These are looser than kRelGap because X_world of a point far away (short
+// baselines) is ill-conditioned along the ray, while its projections and E
+// are not; they still catch any answer whose X does not match its claim.
+const double kRelConsistency = 1e-7;
+const double kPixConsistency = 1e-6;
+
+enum class Demand {
+    ok_and_optimal,        // generic geometry: status OK and the optimum
+    optimal,               // near-degenerate: the optimum, OK or behind_camera
+    optimal_unless_flagged // forward motion: the optimum, or a non-OK status
+};
+
+struct Tally {
+    int configs = 0;
+    double worst_gap = -1e300; // max over configs of (E_optri - E_oracle) / E_oracle
+    double worst_abs = -1e300; // max over configs of E_optri - E_oracle, px^2
+    int worst_index = -1;
+    int optri_lower_count = 0;   // optri found a lower E than the oracle (by > 1e-9)
+    int multi_minima = 0;        // configs whose oracle runs ended at several different E
+    int flagged_but_optimal = 0; // non-OK results whose E is the optimum anyway
+    std::map<std::string, int> status_count;
+    std::vector<int> iterations;
+
+    void add(double gap, double abs_gap, int index)
+    {
+        worst_abs = std::max(worst_abs, abs_gap);
+        if (gap > worst_gap) {
+            worst_gap = gap;
+            worst_index = index;
+        }
+    }
+};
+
+// Across all families, for the one summary line main() prints: the worst
+// gap over generic and near-degenerate rigs (index 2 or 3 = views), and
+// over forward motion separately.  Only meaningful without fork (CK_FORK=no,
+// as CTest runs it), where every test runs in this process.
+struct Summary {
+    double worst = -1e300, worst_abs = -1e300;
+    int configs = 0;
+    std::vector<int> iterations;
+};
+Summary g_summary[4], g_forward[4];
+
+int median(std::vector<int> v)
+{
+    if (v.empty())
+        return -1;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+void print_tally(const char *label, const Tally &t)
+{
+    printf("GLOBAL-MIN %-40s configs %5d  worst relative gap (optri - oracle)/oracle = %+.3e "
+           "(config %d)  iterations median %d max %d  oracle runs ending at different E in %d",
+           label, t.configs, t.worst_gap, t.worst_index, median(t.iterations),
+           t.iterations.empty() ? -1 : *std::max_element(t.iterations.begin(), t.iterations.end()),
+           t.multi_minima);
+    if (t.optri_lower_count)
+        printf("  optri below oracle in %d", t.optri_lower_count);
+    if (t.flagged_but_optimal)
+        printf("  flagged yet optimal %d", t.flagged_but_optimal);
+    printf("  statuses:");
+    for (const auto &kv : t.status_count)
+        printf(" %s=%d", kv.first.c_str(), kv.second);
+    printf("\n");
+    fflush(stdout);
+}
+
+bool depths_agree(const std::vector<Mat34> &P, const Eigen::Vector3d &X)
+{
+    double d0 = depth(P[0], X);
+    for (size_t k = 1; k < P.size(); ++k)
+        if ((depth(P[k], X) > 0.0) != (d0 > 0.0))
+            return false;
+    return true;
+}
+
+// Is the returned point what the result claims?  Empty string when it is.
+std::string inconsistency(const Config &c, const optri_result_t &r)
+{
+    Eigen::Vector3d X = result_point(r);
+    if (!X.allFinite())
+        return "X_world is not finite";
+    char buf[200];
+    double Erep = reprojection_error(c.P, c.x, X);
+    if (!close(Erep, r.err_px2, kRelConsistency, 1e-9)) {
+        snprintf(buf, sizeof buf, "err_px2 %.12g but X_world reprojects with %.12g", r.err_px2,
+                 Erep);
+        return buf;
+    }
+    for (size_t k = 0; k < c.P.size(); ++k) {
+        double d = (corrected_point(r, static_cast<int>(k)) - project(c.P[k], X)).norm();
+        if (!(d <= kPixConsistency)) {
+            snprintf(buf, sizeof buf, "corrected point %zu is %.3g px from the projection", k, d);
+            return buf;
+        }
+    }
+    return "";
+}
+
+std::string describe(const Config &c)
+{
+    std::string s;
+    char buf[160];
+    snprintf(buf, sizeof buf, "sigma %.4g, X_true (%.6g %.6g %.6g), x =", c.sigma, c.X_true(0),
+             c.X_true(1), c.X_true(2));
+    s += buf;
+    for (const Eigen::Vector2d &p : c.x) {
+        snprintf(buf, sizeof buf, " (%.10g %.10g)", p(0), p(1));
+        s += buf;
+    }
+    return s;
+}
+
+// Compares one optimal result with the oracle and applies the demand.
+// Fails the test with the full case on a violation.
+void check_result(const Config &c, Family family, int index, Demand demand, const OracleResult &o,
+                  const optri_result_t &r, optri_solver_t solver, Tally &t)
+{
+    ++t.configs;
+    t.status_count[optri_status_str(r.status)]++;
+    if (o.distinct_minima > 1)
+        ++t.multi_minima;
+
+    double gap = (r.err_px2 - o.E) / o.E;
+    bool optimal = within_gap(r.err_px2, o.E);
+    if (r.err_px2 < o.E * (1.0 - kRelGap))
+        ++t.optri_lower_count;
+
+    char name[64];
+    snprintf(name, sizeof name, "%s (%s solver)", family_name(family), solver_name(solver));
+    std::string why = inconsistency(c, r);
+    switch (demand) {
+    case Demand::ok_and_optimal:
+        ck_assert_msg(r.status == OPTRI_OK, "%s config %d: status %s (E %.10g, oracle %.10g); %s",
+                      name, index, optri_status_str(r.status), r.err_px2, o.E, describe(c).c_str());
+        break;
+    case Demand::optimal:
+        ck_assert_msg(r.status == OPTRI_OK || r.status == OPTRI_BEHIND_CAMERA,
+                      "%s config %d: status %s (E %.10g, oracle %.10g); %s", name, index,
+                      optri_status_str(r.status), r.err_px2, o.E, describe(c).c_str());
+        break;
+    case Demand::optimal_unless_flagged:
+        break;
+    }
+    // A status must be true of the point returned.
+    Eigen::Vector3d X = result_point(r);
+    if (r.status == OPTRI_OK)
+        ck_assert_msg(depths_agree(c.P, X), "%s config %d: status ok but depth signs disagree",
+                      name, index);
+    if (r.status == OPTRI_BEHIND_CAMERA && X.allFinite())
+        ck_assert_msg(!depths_agree(c.P, X),
+                      "%s config %d: behind_camera but all depth signs agree", name, index);
+    if (demand == Demand::optimal_unless_flagged && r.status != OPTRI_OK) {
+        // Flagged; counted in the tally.
+        if (optimal)
+            ++t.flagged_but_optimal;
+        return;
+    }
+    t.add(gap, r.err_px2 - o.E, index);
+    t.iterations.push_back(r.iterations);
+    ck_assert_msg(optimal,
+                  "%s config %d: optri E %.12g > oracle E %.12g (relative gap %.3g), status %s, "
+                  "optri X (%.9g %.9g %.9g), oracle X (%.9g %.9g %.9g); %s",
+                  name, index, r.err_px2, o.E, gap, optri_status_str(r.status), r.X_world[0],
+                  r.X_world[1], r.X_world[2], o.X(0), o.X(1), o.X(2), describe(c).c_str());
+    ck_assert_msg(why.empty(), "%s config %d (status %s): %s; %s", name, index,
+                  optri_status_str(r.status), why.c_str(), describe(c).c_str());
+}
+
+// Three views: every solver of optri.h, each against the same oracle run.
+// Two views: the solver does not apply (invariance_test checks that), so
+// the default only.
+void run_family(int n_views, Family family, int count, std::uint64_t seed, Demand demand,
+                const char *label)
+{
+    const int n_solvers = n_views == 3 ? kSolverCount : 1;
+    Rng rng(seed);
+    Tally t[kSolverCount];
+    for (int i = 0; i < count; ++i) {
+        Config c = random_config(rng, n_views, family);
+        optri_status_t st;
+        optri_rig_t rig = make_rig(c.P, OPTRI_DEFAULT_F0, &st);
+        ck_assert_msg(st == OPTRI_OK, "%s config %d: optri_rig_init -> %s", family_name(family), i,
+                      optri_status_str(st));
+        OracleResult o = lm_oracle(c.P, c.x);
+        for (int s = 0; s < n_solvers; ++s) {
+            optri_options_t opt = optri_options_default();
+            if (n_views == 3)
+                opt.solver = kSolvers[s];
+            optri_result_t r = triangulate(rig, opt, c.x);
+            check_result(c, family, i, demand, o, r, opt.solver, t[s]);
+        }
+    }
+    Summary &sum = family == Family::forward_motion ? g_forward[n_views] : g_summary[n_views];
+    for (int s = 0; s < n_solvers; ++s) {
+        sum.worst = std::max(sum.worst, t[s].worst_gap);
+        sum.worst_abs = std::max(sum.worst_abs, t[s].worst_abs);
+        sum.configs += t[s].configs;
+        sum.iterations.insert(sum.iterations.end(), t[s].iterations.begin(), t[s].iterations.end());
+    }
+    for (int s = 0; s < n_solvers; ++s) {
+        char full[80];
+        snprintf(full, sizeof full, "%d views, %s, %s", n_views, label,
+                 n_views == 3 ? solver_name(kSolvers[s]) : "default");
+        print_tally(full, t[s]);
+    }
+}
+
+} // namespace
+
+/* 10,000 configurations per view count in all: 4000 generic and 1500 of
+ * each near-degenerate kind. */
+
+START_TEST(two_view_optimal_reaches_global_minimum_on_generic_rigs)
+{
+    run_family(2, Family::generic, 4000, 2001, Demand::ok_and_optimal, "generic");
+}
+END_TEST
+
+START_TEST(two_view_optimal_reaches_global_minimum_on_near_degenerate_rigs)
+{
+    run_family(2, Family::short_baseline, 1500, 2002, Demand::optimal, "short baseline");
+    run_family(2, Family::collinear, 1500, 2003, Demand::optimal, "sideways motion");
+    run_family(2, Family::trifocal_plane, 1500, 2004, Demand::optimal, "coplanar/grazing");
+    run_family(2, Family::skewed, 1500, 2005, Demand::ok_and_optimal, "skewed intrinsics");
+}
+END_TEST
+
+START_TEST(three_view_optimal_reaches_global_minimum_on_generic_rigs)
+{
+    run_family(3, Family::generic, 4000, 3001, Demand::ok_and_optimal, "generic");
+}
+END_TEST
+
+START_TEST(three_view_optimal_reaches_global_minimum_on_near_degenerate_rigs)
+{
+    run_family(3, Family::short_baseline, 1500, 3002, Demand::optimal, "short baseline");
+    run_family(3, Family::collinear, 1500, 3003, Demand::optimal, "collinear centres");
+    run_family(3, Family::trifocal_plane, 1500, 3004, Demand::optimal, "point near trifocal plane");
+    run_family(3, Family::skewed, 1500, 3005, Demand::ok_and_optimal, "skewed intrinsics");
+}
+END_TEST
+
+/* math.md, "Where the method needs help": in forward motion with the point
+ * within about a degree of the line of centres the paper's iteration can
+ * oscillate or stop at a local minimum.  The library may say so (any
+ * non-OK status), but an OK must be the optimum. */
+START_TEST(two_view_forward_motion_is_optimal_or_flagged)
+{
+    run_family(2, Family::forward_motion, 1000, 2006, Demand::optimal_unless_flagged,
+               "forward motion");
+}
+END_TEST
+
+START_TEST(three_view_forward_motion_is_optimal_or_flagged)
+{
+    run_family(3, Family::forward_motion, 1500, 3006, Demand::optimal_unless_flagged,
+               "forward motion");
+}
+END_TEST
+
+/* Hartley-Sturm (cv::correctMatches) solves the two-view problem exactly
+ * through a degree-6 polynomial.  It is fed f0-normalised coordinates and
+ * the normalised F in OpenCV's convention x1^T G x0 = 0 (G = F^T): on raw
+ * pixels it loses up to 1e-3 relative (math.md).  Even so its corrected
+ * points sit off the epipolar constraint by ~1e-10 px, which makes their
+ * raw E up to ~1e-8 lower than any achievable one; so optri is held to
+ * the E that OpenCV's answer achieves (the reprojection error of the point
+ * triangulated from OpenCV's corrected points), and the raw agreement is
+ * held to 1e-7 relative. */
+/* The E that cv::correctMatches' answer achieves (see above); *raw is the
+ * E of its corrected points as returned. */
+double opencv_achieved_error(const Config &c, double f0, double *raw)
+{
+    Eigen::Matrix3d D = Eigen::Vector3d(f0, f0, 1.0).asDiagonal();
+    Eigen::Matrix3d Fn = D * fundamental_matrix(c.P[0], c.P[1]) * D; // x0^T Fn x1 = 0
+    cv::Mat G(3, 3, CV_64F);
+    for (int r = 0; r < 3; ++r)
+        for (int s = 0; s < 3; ++s)
+            G.at<double>(r, s) = Fn(s, r);
+    cv::Mat p0(1, 1, CV_64FC2), p1(1, 1, CV_64FC2), q0, q1;
+    p0.at<cv::Vec2d>(0) = cv::Vec2d(c.x[0](0) / f0, c.x[0](1) / f0);
+    p1.at<cv::Vec2d>(0) = cv::Vec2d(c.x[1](0) / f0, c.x[1](1) / f0);
+    cv::correctMatches(G, p0, p1, q0, q1);
+    Points2 xc = {Eigen::Vector2d(q0.at<cv::Vec2d>(0)[0] * f0, q0.at<cv::Vec2d>(0)[1] * f0),
+                  Eigen::Vector2d(q1.at<cv::Vec2d>(0)[0] * f0, q1.at<cv::Vec2d>(0)[1] * f0)};
+    *raw = (c.x[0] - xc[0]).squaredNorm() + (c.x[1] - xc[1]).squaredNorm();
+    return reprojection_error_h(c.P, c.x, triangulate_dlt(c.P, xc));
+}
+
+START_TEST(two_view_optimal_is_never_worse_than_opencv_correct_matches)
+{
+    const double f0 = OPTRI_DEFAULT_F0;
+    const Family families[] = {Family::generic, Family::short_baseline, Family::collinear,
+                               Family::trifocal_plane, Family::skewed};
+    Rng rng(2007);
+    double worst = -1e300, best = 1e300, worst_achieved = -1e300;
+    int count = 0;
+    for (int i = 0; i < 10000; ++i) {
+        Family fam = families[i % 5];
+        Config c = random_config(rng, 2, fam);
+        double Ecv;
+        double Ecv_achieved = opencv_achieved_error(c, f0, &Ecv);
+
+        optri_status_t st;
+        optri_rig_t rig = make_rig(c.P, f0, &st);
+        ck_assert_int_eq(st, OPTRI_OK);
+        optri_result_t r = triangulate(rig, options(OPTRI_METHOD_OPTIMAL), c.x);
+        ck_assert_msg(r.status == OPTRI_OK || r.status == OPTRI_BEHIND_CAMERA,
+                      "config %d (%s): status %s", i, family_name(fam), optri_status_str(r.status));
+        double gap = (r.err_px2 - Ecv) / Ecv;
+        worst = std::max(worst, gap);
+        best = std::min(best, gap);
+        worst_achieved = std::max(worst_achieved, (r.err_px2 - Ecv_achieved) / Ecv_achieved);
+        ++count;
+        ck_assert_msg(within_gap(r.err_px2, Ecv_achieved),
+                      "config %d (%s): optri E %.12g > E achieved by correctMatches %.12g "
+                      "(raw %.12g); %s",
+                      i, family_name(fam), r.err_px2, Ecv_achieved, Ecv, describe(c).c_str());
+        ck_assert_msg(not_above(r.err_px2, Ecv, 1e-7, 2.0 * std::sqrt(Ecv) * kPixExact),
+                      "config %d (%s): optri E %.12g > correctMatches E %.12g (gap %.3g); %s", i,
+                      family_name(fam), r.err_px2, Ecv, gap, describe(c).c_str());
+    }
+    printf("GLOBAL-MIN 2 views vs cv::correctMatches: %d configs, (optri - opencv)/opencv in "
+           "[%+.3e, %+.3e]; vs the E OpenCV's answer achieves at most %+.3e\n",
+           count, best, worst, worst_achieved);
+}
+END_TEST
+
+/* The oracle itself: on two views, where Hartley-Sturm is exact, it must
+ * find the global minimum, also in forward motion, where the error has
+ * several local minima along the rays. */
+START_TEST(lm_oracle_finds_the_hartley_sturm_optimum_on_two_views)
+{
+    const Family families[] = {Family::generic, Family::short_baseline, Family::forward_motion,
+                               Family::skewed};
+    Rng rng(2008);
+    double worst = -1e300;
+    for (int i = 0; i < 1200; ++i) {
+        Config c = random_config(rng, 2, families[i % 4]);
+        double raw;
+        double Ecv = opencv_achieved_error(c, OPTRI_DEFAULT_F0, &raw);
+        OracleResult o = lm_oracle(c.P, c.x);
+        worst = std::max(worst, (o.E - Ecv) / Ecv);
+        ck_assert_msg(within_gap(o.E, Ecv),
+                      "config %d (%s): oracle E %.12g > Hartley-Sturm E %.12g; %s", i,
+                      family_name(families[i % 4]), o.E, Ecv, describe(c).c_str());
+    }
+    printf("GLOBAL-MIN oracle self-check, 2 views vs cv::correctMatches: worst relative "
+           "(oracle - opencv)/opencv %+.3e\n",
+           worst);
+}
+END_TEST
+
+START_TEST(lm_oracle_recovers_exact_points_with_zero_error)
+{
+    Rng rng(2009);
+    for (int i = 0; i < 300; ++i) {
+        Config c = random_config(rng, 2 + i % 3, i % 2 ? Family::generic : Family::skewed);
+        Points2 x = project_all(c.P, c.X_true);
+        OracleResult o = lm_oracle(c.P, x);
+        ck_assert_msg(o.E < 1e-16, "config %d: oracle E %.3g on exact data", i, o.E);
+        ck_assert_msg((o.X - c.X_true).norm() < 1e-7, "config %d: oracle X off by %.3g", i,
+                      (o.X - c.X_true).norm());
+    }
+}
+END_TEST
+
+int main(void)
+{
+    Suite *s = suite_create("global_minimum");
+    TCase *tc = make_tcase("global_minimum");
+    tcase_add_test(tc, lm_oracle_recovers_exact_points_with_zero_error);
+    tcase_add_test(tc, lm_oracle_finds_the_hartley_sturm_optimum_on_two_views);
+    tcase_add_test(tc, two_view_optimal_reaches_global_minimum_on_generic_rigs);
+    tcase_add_test(tc, two_view_optimal_reaches_global_minimum_on_near_degenerate_rigs);
+    tcase_add_test(tc, two_view_forward_motion_is_optimal_or_flagged);
+    tcase_add_test(tc, two_view_optimal_is_never_worse_than_opencv_correct_matches);
+    tcase_add_test(tc, three_view_optimal_reaches_global_minimum_on_generic_rigs);
+    tcase_add_test(tc, three_view_optimal_reaches_global_minimum_on_near_degenerate_rigs);
+    tcase_add_test(tc, three_view_forward_motion_is_optimal_or_flagged);
+    suite_add_tcase(s, tc);
+    int rc = run_suite(s);
+    const char *fork = std::getenv("CK_FORK");
+    if (fork && std::string(fork) == "no")
+        for (int n = 2; n <= 3; ++n) {
+            const Summary &a = g_summary[n], &b = g_forward[n];
+            auto max_of = [](const std::vector<int> &v) {
+                return v.empty() ? -1 : *std::max_element(v.begin(), v.end());
+            };
+            printf("GLOBAL-MIN SUMMARY %d views: worst gap (optri - oracle) relative %+.3e, "
+                   "absolute %+.3e px^2, over %d results (3 views: every solver), "
+                   "iterations median %d max %d; forward motion, status-ok results: relative "
+                   "%+.3e, absolute %+.3e "
+                   "px^2 (of %d runs), iterations median %d max %d\n",
+                   n, a.worst, a.worst_abs, a.configs, median(a.iterations), max_of(a.iterations),
+                   b.worst, b.worst_abs, b.configs, median(b.iterations), max_of(b.iterations));
+        }
+    return rc;
+}
