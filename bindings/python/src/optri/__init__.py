@@ -1,0 +1,38 @@
+"""optri: optimal (maximum-likelihood) triangulation from two or three views.
+
+A numpy API over the optri C core (Sugaya, Niitsuma & Kanatani, "Optimal
+Triangulation from Three Views"):
+
+- ``triangulatePoints(P1, P2, pts1, pts2)`` and ``correctMatches(F, pts1, pts2)``
+  take the arguments of their cv2 namesakes and return the same shapes and
+  dtypes, with the optimal answers: swap ``cv2.`` for ``optri.``.
+- ``triangulate(Ps, points, method="optimal", f0=600.0)`` takes V cameras and V
+  (N, 2) point arrays and returns a ``TriangulationResult`` with the 3-D points,
+  the reprojection errors, a ``Status`` per point, the iteration counts and the
+  corrected image points.
+- ``python -m optri.experiments`` reruns the paper's section-10 experiments.
+
+Batches run in C with the GIL released; nothing loops over points in Python.
+"""
+
+from . import _core
+from ._cv2 import correctMatches, triangulatePoints
+from ._status import Status
+from ._triangulate import TriangulationResult, triangulate
+
+#: Most cameras a rig can hold (OPTRI_MAX_VIEWS).
+MAX_VIEWS = _core.MAX_VIEWS
+#: The paper's scale constant, about the image size in pixels (OPTRI_DEFAULT_F0).
+DEFAULT_F0 = _core.DEFAULT_F0
+
+__version__ = "%d.%d.%d" % _core.VERSION
+
+__all__ = [
+    "DEFAULT_F0",
+    "MAX_VIEWS",
+    "Status",
+    "TriangulationResult",
+    "correctMatches",
+    "triangulate",
+    "triangulatePoints",
+]

@@ -1,0 +1,161 @@
+"""Drop-in replacements for cv2.triangulatePoints and cv2.correctMatches.
+
+Same arguments, shapes and dtypes as OpenCV; the answers are the optimal
+(maximum-likelihood) ones.  Where OpenCV silently misreads an input (an
+(N, 2) array given to triangulatePoints is taken as 2 points) or fails with
+an assertion (int points, mixed dtypes), these raise ValueError saying what
+is wrong and how to fix it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _checks, _core
+from ._triangulate import run
+
+_FORMS = "(2, N), (N, 1, 2) or (1, N, 2)"
+
+
+def _float_points(a, name: str, func: str) -> np.ndarray:
+    arr = _checks.real_array(a, name)
+    if arr.dtype not in (np.float32, np.float64):
+        raise ValueError(
+            f"{name}: dtype {arr.dtype}; {func} takes float32 or float64 points "
+            f"(convert with {name}.astype(np.float64))"
+        )
+    return arr
+
+
+def _same_dtype(a: np.ndarray, b: np.ndarray, names: tuple, func: str) -> None:
+    if a.dtype != b.dtype:
+        raise ValueError(
+            f"{names[0]} is {a.dtype} but {names[1]} is {b.dtype}: {func} needs both "
+            "of the same dtype, float32 or float64"
+        )
+
+
+def _triangulate_form(arr: np.ndarray, name: str) -> np.ndarray:
+    """The (N, 2) view of points given as (2, N), (N, 1, 2) or (1, N, 2)."""
+    if arr.ndim == 2 and arr.shape[0] == 2:
+        return arr.T
+    if arr.ndim == 2 and arr.shape[1] == 2:
+        raise ValueError(
+            f"{name} has shape {arr.shape}, an (N, 2) array: triangulatePoints reads a 2-D "
+            f"array as (2, N), one row of x and one of y, so this would be misread as 2 "
+            f"points. Pass {name}.T, or {name}.reshape(-1, 1, 2)"
+        )
+    if arr.ndim == 3 and arr.shape[2] == 2 and 1 in arr.shape[:2]:
+        return arr.reshape(-1, 2)
+    raise ValueError(f"{name} has shape {arr.shape}: expected {_FORMS}")
+
+
+def triangulatePoints(projMatr1, projMatr2, projPoints1, projPoints2, points4D=None):
+    """Optimal two-view triangulation with the signature of cv2.triangulatePoints.
+
+    Args:
+        projMatr1, projMatr2: (3, 4) pixel projection matrices (float or int).
+        projPoints1, projPoints2: N pixel points in view 1 and view 2, as
+            (2, N), (N, 1, 2) or (1, N, 2) arrays, float32 or float64, both of
+            the same dtype.
+        points4D: optional (4, N) output array of that dtype, filled in and
+            returned (as OpenCV's output argument).
+
+    Returns:
+        (4, N) homogeneous points (X, Y, Z, 1), of the dtype of the points.
+        Unlike cv2's DLT, each column minimises the reprojection error
+        ||x1 - proj1(X)||^2 + ||x2 - proj2(X)||^2.  A point whose rays are
+        parallel gets non-finite X; a point with NaN/Inf coordinates, NaN.
+        Use ``optri.triangulate`` for the per-point status and error.
+
+    Raises:
+        ValueError: an (N, 2) array, another shape, int or mixed dtypes,
+            point counts that differ, a matrix that is not 3x4, holds NaN/Inf
+            or has rank below 3.
+        TypeError: an input that is not an array of real numbers.
+    """
+    f = "triangulatePoints"
+    P1 = _checks.camera(projMatr1, "projMatr1")
+    P2 = _checks.camera(projMatr2, "projMatr2")
+    a = _float_points(projPoints1, "projPoints1", f)
+    b = _float_points(projPoints2, "projPoints2", f)
+    _same_dtype(a, b, ("projPoints1", "projPoints2"), f)
+    x1 = _triangulate_form(a, "projPoints1")
+    x2 = _triangulate_form(b, "projPoints2")
+    if len(x1) != len(x2):
+        raise ValueError(f"projPoints1 has {len(x1)} points but projPoints2 has {len(x2)}")
+    x = np.stack([x1, x2], axis=1).astype(np.float64)
+    res = run(np.stack([P1, P2]), x, "optimal", _core.DEFAULT_F0,
+              names=("projMatr1", "projMatr2"))
+    out = _output(points4D, "points4D", (4, len(x1)), a.dtype)
+    out[:3] = res.points.T
+    out[3] = 1.0
+    return out
+
+
+def _output(given, name: str, shape: tuple, dtype) -> np.ndarray:
+    if given is None:
+        return np.empty(shape, dtype=dtype)
+    if not isinstance(given, np.ndarray) or given.shape != shape or given.dtype != dtype:
+        got = (given.shape, given.dtype) if isinstance(given, np.ndarray) else type(given)
+        raise ValueError(f"{name}: expected an array of shape {shape} and dtype {dtype}, "
+                         f"got {got}")
+    return given
+
+
+def _correct_form(arr: np.ndarray, name: str) -> np.ndarray:
+    if arr.ndim == 3 and arr.shape[2] == 2 and 1 in arr.shape[:2]:
+        return arr.reshape(-1, 2)
+    raise ValueError(
+        f"{name} has shape {arr.shape}: correctMatches takes (1, N, 2) or (N, 1, 2) "
+        f"(reshape with {name}.reshape(1, -1, 2))"
+    )
+
+
+def correctMatches(F, points1, points2, newPoints1=None, newPoints2=None):
+    """Optimal correction of matches with the signature of cv2.correctMatches.
+
+    Args:
+        F: (3, 3) fundamental matrix in OpenCV's convention,
+           points2^T F points1 = 0 (optri's C core writes x0^T F x1 = 0, the
+           transpose; this function takes OpenCV's).  A rank-3 F is used
+           through its closest rank-2 matrix.
+        points1, points2: N pixel points each, (1, N, 2) or (N, 1, 2),
+           float32 or float64, both of the same dtype.
+        newPoints1, newPoints2: optional output arrays of the same shapes and
+           dtype, filled in and returned.
+
+    Returns:
+        (newPoints1, newPoints2), shaped and typed as points1 and points2: the
+        points closest to the data, in the sum of squared pixel distances, that
+        satisfy the epipolar constraint exactly.  Points with NaN/Inf give NaN.
+
+    Raises:
+        ValueError: a shape other than (1, N, 2) / (N, 1, 2), int or mixed
+            dtypes, point counts that differ, an F that is not 3x3, holds
+            NaN/Inf or has rank below 2.
+        TypeError: an input that is not an array of real numbers.
+    """
+    f = "correctMatches"
+    Fa = _checks.real_array(F, "F")
+    if Fa.shape != (3, 3):
+        raise ValueError(f"F: expected a 3x3 fundamental matrix, got shape {Fa.shape}")
+    Fa = Fa.astype(np.float64)
+    if not np.isfinite(Fa).all():
+        raise ValueError("F holds NaN or Inf")
+    a = _float_points(points1, "points1", f)
+    b = _float_points(points2, "points2", f)
+    _same_dtype(a, b, ("points1", "points2"), f)
+    x1 = _correct_form(a, "points1")
+    x2 = _correct_form(b, "points2")
+    if len(x1) != len(x2):
+        raise ValueError(f"points1 has {len(x1)} points but points2 has {len(x2)}")
+    x = np.stack([x1, x2], axis=1).astype(np.float64)
+    # The core's convention is x0^T F x1 = 0 with x0 = points1: OpenCV's F
+    # transposed.  The core builds the canonical camera pair of F itself.
+    corrected = _core.correct(Fa.T, x, _core.DEFAULT_F0)[4]
+    out1 = _output(newPoints1, "newPoints1", a.shape, a.dtype)
+    out2 = _output(newPoints2, "newPoints2", b.shape, b.dtype)
+    out1[...] = corrected[:, 0, :].reshape(a.shape)
+    out2[...] = corrected[:, 1, :].reshape(b.shape)
+    return out1, out2

@@ -1,0 +1,230 @@
+"""optri.triangulate(): the result object, two to N views, against numpy and cv2."""
+
+import re
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+import optri
+from optri import Status
+from scenegen import (camera, dlt, levenberg_marquardt, project, reprojection_error, rotation,
+                      three_view_rig, two_view_rig)
+
+STATUS_H = Path(__file__).resolve().parents[2] / "lib" / "include" / "optri" / "status.h"
+
+
+def noisy_views(Ps, X, sigma, rng):
+    return [project(P, X) + rng.normal(0, sigma, (len(X), 2)) for P in Ps]
+
+
+@pytest.mark.parametrize("n", [0, 1, 100])
+@pytest.mark.parametrize("views", [2, 3])
+def test_result_has_the_documented_shapes_and_dtypes(n, views, rng):
+    if views == 2:
+        P1, P2, draw = two_view_rig("convergent", rng)
+        Ps = [P1, P2]
+    else:
+        Ps, draw = three_view_rig(rng)
+    X = draw(n)
+    res = optri.triangulate(Ps, [project(P, X) for P in Ps])
+    assert isinstance(res, optri.TriangulationResult)
+    assert res.points.shape == (n, 3) and res.points.dtype == np.float64
+    assert res.err_px2.shape == (n,) and res.err_px2.dtype == np.float64
+    assert res.status.shape == (n,) and res.status.dtype == np.int32
+    assert res.iterations.shape == (n,) and res.iterations.dtype == np.int32
+    assert len(res.corrected) == views
+    assert all(c.shape == (n, 2) and c.dtype == np.float64 for c in res.corrected)
+    assert len(res) == n and res.method == "optimal"
+
+
+def test_three_noise_free_views_give_the_true_points(rng):
+    Ps, draw = three_view_rig(rng)
+    X = draw(500)
+    res = optri.triangulate(Ps, [project(P, X) for P in Ps])
+    np.testing.assert_allclose(res.points, X, atol=1e-9)
+    assert (res.status == Status.OK).all()
+    assert res.err_px2.max() < 1e-16
+
+
+@pytest.mark.parametrize("views", [2, 3])
+def test_noisy_optimum_is_not_beaten_by_an_independent_minimiser(views, rng):
+    if views == 2:
+        P1, P2, draw = two_view_rig("general", rng)
+        Ps = [P1, P2]
+    else:
+        Ps, draw = three_view_rig(rng)
+    X = draw(2000)
+    xs = noisy_views(Ps, X, 2.0, rng)
+    res = optri.triangulate(Ps, xs)
+    E = reprojection_error(Ps, xs, res.points)
+    # Levenberg-Marquardt in numpy from the linear solution and from starts
+    # pushed 20% along the depth, both ways: none may find a lower error.
+    starts = [dlt(Ps, xs), dlt(Ps, xs) * 1.2, dlt(Ps, xs) * 0.8]
+    for X0 in starts:
+        E_lm = reprojection_error(Ps, xs, levenberg_marquardt(Ps, xs, X0))
+        assert np.all(E <= E_lm * (1 + 1e-9) + 1e-12), np.max(E - E_lm)
+    # ... and the minimiser from the linear start agrees with it.
+    X_lm = levenberg_marquardt(Ps, xs, starts[0])
+    np.testing.assert_allclose(res.points, X_lm, atol=1e-7)
+
+
+@pytest.mark.parametrize("views", [2, 3])
+def test_err_px2_and_corrected_points_are_the_reprojections_of_the_points(views, rng):
+    if views == 2:
+        P1, P2, draw = two_view_rig("convergent", rng)
+        Ps = [P1, P2]
+    else:
+        Ps, draw = three_view_rig(rng)
+    X = draw(300)
+    xs = noisy_views(Ps, X, 1.5, rng)
+    for method in ("optimal", "linear"):
+        res = optri.triangulate(Ps, xs, method=method)
+        np.testing.assert_allclose(res.err_px2, reprojection_error(Ps, xs, res.points),
+                                   rtol=1e-9, atol=1e-12)
+        for P, c in zip(Ps, res.corrected):
+            np.testing.assert_allclose(c, project(P, res.points), atol=1e-8)
+
+
+@pytest.mark.parametrize("views,dof", [(2, 1), (3, 3)])
+def test_mean_error_over_sigma_squared_is_the_chi_square_degrees_of_freedom(views, dof, rng):
+    # math.md: f0^2 E / sigma^2 is chi-square with 2N - 3 degrees of freedom to
+    # first order, so its mean is 1 for two views and 3 for three.
+    if views == 2:
+        P1, P2, draw = two_view_rig("convergent", rng)
+        Ps = [P1, P2]
+    else:
+        Ps, draw = three_view_rig(rng)
+    X = draw(20000)
+    res = optri.triangulate(Ps, noisy_views(Ps, X, 1.0, rng))
+    # standard error of the mean: sqrt(2 dof / 20000) <= 0.018
+    assert abs(res.err_px2.mean() - dof) < 0.08
+    assert 1.5 < res.iterations.mean() < 6
+
+
+def test_two_view_linear_method_is_cv2_triangulate_points(rng):
+    P1, P2, draw = two_view_rig("general", rng)
+    X = draw(500)
+    x1, x2 = noisy_views([P1, P2], X, 2.0, rng)
+    res = optri.triangulate([P1, P2], [x1, x2], method="linear")
+    h = cv2.triangulatePoints(P1, P2, x1.T.copy(), x2.T.copy())
+    np.testing.assert_allclose(res.points, (h[:3] / h[3]).T, rtol=1e-7)
+    assert (res.iterations == 0).all()
+
+
+def test_results_do_not_depend_on_f0(rng):
+    Ps, draw = three_view_rig(rng)
+    X = draw(200)
+    xs = noisy_views(Ps, X, 1.0, rng)
+    ref = optri.triangulate(Ps, xs)
+    for f0 in (1.0, 1000.0, 5000.0):
+        got = optri.triangulate(Ps, xs, f0=f0)
+        np.testing.assert_allclose(got.points, ref.points, atol=1e-8)
+        np.testing.assert_allclose(got.err_px2, ref.err_px2, rtol=1e-6, atol=1e-10)
+
+
+def test_fast_paper_and_normal_solvers_reach_the_same_optimum(rng):
+    Ps, draw = three_view_rig(rng)
+    X = draw(300)
+    xs = noisy_views(Ps, X, 2.0, rng)
+    a = optri.triangulate(Ps, xs, solver="paper")
+    for other in ("normal", "fast", None):
+        b = optri.triangulate(Ps, xs, solver=other)
+        np.testing.assert_allclose(a.points, b.points, atol=1e-9)
+        np.testing.assert_allclose(a.err_px2, b.err_px2, rtol=1e-9)
+
+
+def test_lists_arrays_and_integer_pixels_are_equivalent_inputs(rng):
+    Ps, draw = three_view_rig(rng)
+    X = draw(50)
+    xs = [np.round(project(P, X)) for P in Ps]
+    ref = optri.triangulate(Ps, xs)
+    for Ps_in, xs_in in (
+        (np.stack(Ps), np.stack(xs)),
+        ([P.tolist() for P in Ps], [x.tolist() for x in xs]),
+        (tuple(Ps), [x.astype(np.int32) for x in xs]),
+        (Ps, [np.asfortranarray(x) for x in xs]),
+    ):
+        got = optri.triangulate(Ps_in, xs_in)
+        np.testing.assert_array_equal(got.points, ref.points)
+
+
+def test_more_than_three_views_are_served_and_say_which_method(rng):
+    Ps = [camera(rotation((0, a, 0)), (np.sin(a) * -5, 0, 5 - 5 * np.cos(a)))
+          for a in (-0.3, -0.1, 0.1, 0.3)]
+    X = rng.uniform((-1, -1, 4), (1, 1, 6), (100, 3))
+    clean = [project(P, X) for P in Ps]
+    res = optri.triangulate(Ps, clean)
+    np.testing.assert_allclose(res.points, X, atol=1e-9)
+    assert res.method in ("optimal", "linear")
+    noisy = noisy_views(Ps, X, 1.0, rng)
+    opt = optri.triangulate(Ps, noisy)
+    lin = optri.triangulate(Ps, noisy, method="linear")
+    if opt.method == "linear":  # this core serves optimal for 2 and 3 views only
+        np.testing.assert_array_equal(opt.points, lin.points)
+    else:
+        assert np.all(opt.err_px2 <= lin.err_px2 * (1 + 1e-9))
+
+
+def test_nan_point_reports_non_finite_and_leaves_the_others_alone(rng):
+    Ps, draw = three_view_rig(rng)
+    X = draw(5)
+    xs = [project(P, X) for P in Ps]
+    xs[1][3, 1] = np.nan
+    xs[2][0, 0] = np.inf
+    res = optri.triangulate(Ps, xs)
+    assert list(res.status) == [Status.ERR_NONFINITE, 0, 0, Status.ERR_NONFINITE, 0]
+    assert res.status_names() == ["ERR_NONFINITE", "OK", "OK", "ERR_NONFINITE", "OK"]
+    assert np.isnan(res.points[[0, 3]]).all() and np.isnan(res.err_px2[[0, 3]]).all()
+    np.testing.assert_allclose(res.points[[1, 2, 4]], X[[1, 2, 4]], atol=1e-9)
+    assert list(res.ok) == [False, True, True, False, True]
+
+
+def test_point_in_front_of_one_camera_and_behind_the_other_is_flagged(rng):
+    P1 = camera(np.eye(3), (0, 0, 0))
+    P2 = camera(rotation((0, np.pi, 0)), (0, 0, 10))  # faces P1 across the scene
+    X = np.array([[0.3, 0.2, 5.0], [0.1, -0.2, 12.0]])  # the second is behind P2
+    res = optri.triangulate([P1, P2], [project(P1, X), project(P2, X)])
+    assert res.status[0] == Status.OK
+    assert res.status[1] == Status.BEHIND_CAMERA
+    np.testing.assert_allclose(res.points, X, atol=1e-8)
+
+
+def test_coincident_camera_centres_make_every_point_degenerate(rng):
+    P1 = camera(np.eye(3), (0, 0, 0))
+    P2 = camera(rotation((0, 0.2, 0)), (0, 0, 0))
+    X = rng.uniform((-1, -1, 4), (1, 1, 6), (10, 3))
+    res = optri.triangulate([P1, P2], [project(P1, X), project(P2, X)])
+    assert res.degenerate_rig
+    assert (res.status == Status.DEGENERATE).all()
+
+
+def test_status_enum_mirrors_status_h():
+    text = STATUS_H.read_text()
+    header = {m.group(1): int(m.group(2))
+              for m in re.finditer(r"OPTRI_([A-Z_]+)\s*=\s*(-?\d+)", text)}
+    assert header == {s.name: int(s) for s in Status}
+    words = {"OK": "ok", "ERR_NULL": "null_argument", "ERR_SIZE": "bad_size",
+             "ERR_NONFINITE": "non_finite", "ERR_CAMERA": "bad_camera",
+             "ERR_OPTION": "bad_option", "ERR_UNSUPPORTED": "unsupported"}
+    for name, word in words.items():  # the words status.h promises
+        assert Status[name].description == word
+    assert all(s.description != "unknown" for s in Status)
+    assert Status.ERR_NONFINITE.is_error and not Status.DEGENERATE.is_error
+
+
+def test_repr_summarises_the_statuses(rng):
+    Ps, draw = three_view_rig(rng)
+    X = draw(3)
+    xs = [project(P, X) for P in Ps]
+    xs[0][0, 0] = np.nan
+    text = repr(optri.triangulate(Ps, xs))
+    assert "3 points" in text and "OK: 2" in text and "ERR_NONFINITE: 1" in text
+
+
+def test_version_is_the_core_version():
+    text = (STATUS_H.parent / "optri.h").read_text()
+    parts = [re.search(rf"OPTRI_VERSION_{p}\s+(\d+)", text).group(1)
+             for p in ("MAJOR", "MINOR", "PATCH")]
+    assert optri.__version__ == ".".join(parts)
