@@ -6,6 +6,7 @@
 #   opencv/   tests of the OpenCV drop-in against real OpenCV
 #   python/   pytest suite for the Python package (driven by `make test`)
 #   bench/    benchmarks: built, never run by CTest
+#   install/  installs the project and builds consumers against it
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -14,7 +15,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(OPTRI_HOUSE_DIR "${PROJECT_SOURCE_DIR}/../shared/data/oxford-house"
     CACHE PATH "Oxford VGG Model House data")
 
-foreach(_area support lib cli opencv bench)
+foreach(_area support lib cli opencv bench install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_area}/CMakeLists.txt)
     add_subdirectory(${_area})
   endif()

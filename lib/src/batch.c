@@ -1,11 +1,14 @@
 /*
  * batch.c -- n points for one rig, optionally on several threads.
  *
- * Points are independent and the rig is read-only, so the batch is split
- * into contiguous shares, one per thread, with no locking and no shared
- * writes (each thread writes only its own results).  Threads are POSIX
- * threads; without them (OPTRI_WITH_THREADS undefined) the same loop runs on
- * the calling thread.
+ * Points are independent and the rig is read-only.  Threads take blocks of
+ * OPTRI_BATCH_BLOCK points from a shared counter until none are left, and
+ * write only the results of their own blocks.  Taking blocks on demand,
+ * rather than one fixed share each, keeps every thread busy to the end when
+ * the threads do not run at the same speed: a shared or throttled core (a
+ * virtual machine's), or points that cost more than others (the three-view
+ * fallback).  Threads are POSIX threads; without them (OPTRI_WITH_THREADS
+ * undefined) the same loop runs on the calling thread.
  */
 #include <stddef.h>
 
@@ -21,26 +24,43 @@
  * optri targets, and the cap keeps the bookkeeping on the stack. */
 #define OPTRI_MAX_THREADS 64
 
-typedef struct share {
+/* 1024 points are ~1 ms of work: the counter is taken a thousand times a
+ * second at most, and the last block leaves at most ~1 ms of imbalance. */
+#define OPTRI_BATCH_BLOCK 1024
+
+typedef struct job {
     const optri_rig_t *rig;
     const optri_options_t *opt;
     const double (*x_pix)[2];
     optri_result_t *res;
-    size_t begin, end;
-} share_t;
+    size_t n;
+#ifdef OPTRI_WITH_THREADS
+    pthread_mutex_t lock;
+    size_t next; /* first point of the next block not yet taken */
+#endif
+} job_t;
 
-static void run_share(const share_t *s)
+static void run_range(const job_t *j, size_t begin, size_t end)
 {
-    const size_t v = (size_t)s->rig->n_views;
-    for (size_t i = s->begin; i < s->end; ++i)
-        optri_rig_triangulate(s->rig, s->opt, s->x_pix + i * v, &s->res[i]);
+    const size_t v = (size_t)j->rig->n_views;
+    for (size_t i = begin; i < end; ++i)
+        optri_rig_triangulate(j->rig, j->opt, j->x_pix + i * v, &j->res[i]);
 }
 
 #ifdef OPTRI_WITH_THREADS
 static void *thread_main(void *arg)
 {
-    run_share((const share_t *)arg);
-    return NULL;
+    job_t *j = (job_t *)arg;
+    for (;;) {
+        pthread_mutex_lock(&j->lock);
+        const size_t begin = j->next;
+        j->next = begin + OPTRI_BATCH_BLOCK < j->n ? begin + OPTRI_BATCH_BLOCK : j->n;
+        const size_t end = j->next;
+        pthread_mutex_unlock(&j->lock);
+        if (begin >= end)
+            return NULL;
+        run_range(j, begin, end);
+    }
 }
 
 static int thread_count(int requested, size_t n)
@@ -53,10 +73,10 @@ static int thread_count(int requested, size_t n)
     }
     if (t > OPTRI_MAX_THREADS)
         t = OPTRI_MAX_THREADS;
-    /* Below ~256 points per thread, starting a thread costs more than it
-     * saves (a point takes ~1 us, a thread start ~20 us). */
-    if ((size_t)t > n / 256 + 1)
-        t = (long)(n / 256 + 1);
+    /* One block per thread at least: below that, starting a thread costs
+     * more than it saves (a point takes ~1 us, a thread start ~20 us). */
+    if ((size_t)t > n / OPTRI_BATCH_BLOCK + 1)
+        t = (long)(n / OPTRI_BATCH_BLOCK + 1);
     return (int)t;
 }
 #endif
@@ -76,32 +96,26 @@ optri_status_t optri_rig_triangulate_batch(const optri_rig_t *rig, const optri_o
         return OPTRI_ERR_SIZE;
     if (opt->method == OPTRI_METHOD_OPTIMAL && rig->n_views > 3)
         return OPTRI_ERR_UNSUPPORTED;
-    share_t all = {rig, opt, x_pix, res, 0, n};
+    job_t job;
+    job.rig = rig, job.opt = opt, job.x_pix = x_pix, job.res = res, job.n = n;
 #ifdef OPTRI_WITH_THREADS
     const int t = thread_count(opt->n_threads, n);
-    if (t > 1) {
+    if (t > 1 && pthread_mutex_init(&job.lock, NULL) == 0) {
         pthread_t tid[OPTRI_MAX_THREADS];
-        share_t sh[OPTRI_MAX_THREADS];
         int started[OPTRI_MAX_THREADS];
-        for (int k = 0; k < t; ++k) {
-            sh[k] = all;
-            sh[k].begin = n * (size_t)k / (size_t)t;
-            sh[k].end = n * (size_t)(k + 1) / (size_t)t;
-        }
-        /* Share 0 runs on the calling thread.  A thread that cannot be
-         * started has its share run here too: no point is ever skipped. */
+        job.next = 0;
         for (int k = 1; k < t; ++k)
-            started[k] = pthread_create(&tid[k], NULL, thread_main, &sh[k]) == 0;
-        run_share(&sh[0]);
-        for (int k = 1; k < t; ++k) {
+            started[k] = pthread_create(&tid[k], NULL, thread_main, &job) == 0;
+        /* The calling thread works too.  A thread that could not be started
+         * just leaves its blocks to the others: no point is ever skipped. */
+        thread_main(&job);
+        for (int k = 1; k < t; ++k)
             if (started[k])
                 pthread_join(tid[k], NULL);
-            else
-                run_share(&sh[k]);
-        }
+        pthread_mutex_destroy(&job.lock);
         return OPTRI_OK;
     }
 #endif
-    run_share(&all);
+    run_range(&job, 0, n);
     return OPTRI_OK;
 }
