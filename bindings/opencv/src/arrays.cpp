@@ -1,0 +1,270 @@
+/*
+ * arrays.cpp -- shape and type checks, conversion to and from the core's
+ * plain arrays, and optri status codes as cv::Exception.
+ */
+#include "arrays.hpp"
+
+#include <cfloat>
+#include <cmath>
+#include <sstream>
+
+namespace optri
+{
+namespace detail
+{
+
+namespace
+{
+
+std::string shapeOf(const cv::Mat &m)
+{
+    std::ostringstream s;
+    if (m.dims > 2) {
+        s << m.dims << "-dimensional";
+    } else {
+        s << m.rows << "x" << m.cols;
+    }
+    s << " " << cv::typeToString(m.type());
+    return s.str();
+}
+
+std::string prefix(const char *fn, const std::string &name)
+{
+    return std::string(fn) + ": " + name + " ";
+}
+
+std::string depthName(int depth)
+{
+    // "half-float" spelled out: CV_16F is the case users do not expect to fail.
+    if (depth == CV_16F) {
+        return "CV_16F (half-float)";
+    }
+    return cv::depthToString(depth);
+}
+
+} // namespace
+
+Points readPoints(const cv::Mat &m, int type, const char *fn, const std::string &name)
+{
+    const int depth = CV_MAT_DEPTH(type);
+    const int cn = CV_MAT_CN(type);
+    Points p;
+    p.size = m.size();
+    p.layout = cn == 2 ? Layout::Channels : Layout::Rows;
+    // Empty input is empty output, whatever it is typed: cv::Mat() is CV_8U.
+    if (m.total() == 0) {
+        p.xy.create(2, 0);
+        p.depth = depth == CV_32F ? CV_32F : CV_64F;
+        return p;
+    }
+    if (depth != CV_32F && depth != CV_64F) {
+        CV_Error(cv::Error::StsUnsupportedFormat,
+                 prefix(fn, name) + "has depth " + depthName(depth) +
+                     "; points must be CV_32F or CV_64F (integer and half-float coordinates "
+                     "are refused, not reinterpreted)");
+    }
+    p.depth = depth;
+    if (m.dims > 2) {
+        CV_Error(cv::Error::StsBadSize, prefix(fn, name) + "is " + shapeOf(m) +
+                                            "; expected 2xN, 1xN or Nx1 two-channel points");
+    }
+    cv::Mat rows; // 2xN, in the caller's depth
+    if (cn == 1) {
+        if (m.rows == 2) {
+            rows = m;
+        } else if (m.cols == 2) {
+            CV_Error(cv::Error::StsBadSize,
+                     prefix(fn, name) + "is " + shapeOf(m) +
+                         " (Nx2); points are read as 2xN: pass it transposed (.t()) or as Nx1 "
+                         "two-channel (.reshape(2))");
+        } else if (m.rows == 3 || m.rows == 4) {
+            CV_Error(cv::Error::StsBadSize,
+                     prefix(fn, name) + "is " + shapeOf(m) +
+                         " (3xN or 4xN); homogeneous points are not accepted: convert them "
+                         "with cv::convertPointsFromHomogeneous");
+        } else {
+            CV_Error(cv::Error::StsBadSize,
+                     prefix(fn, name) + "is " + shapeOf(m) +
+                         "; expected 2xN single-channel, 1xN or Nx1 two-channel points");
+        }
+    } else if (cn == 2) {
+        if (m.rows != 1 && m.cols != 1) {
+            CV_Error(cv::Error::StsBadSize, prefix(fn, name) + "is " + shapeOf(m) +
+                                                "; two-channel points must be 1xN or Nx1");
+        }
+        // reshape() needs continuous data; a column of a wider array is not.
+        const cv::Mat c = m.isContinuous() ? m : m.clone();
+        rows = c.reshape(1, static_cast<int>(c.total())).t();
+    } else if (cn == 3) {
+        CV_Error(cv::Error::StsBadSize,
+                 prefix(fn, name) + "is " + shapeOf(m) +
+                     "; homogeneous (three-channel) points are not accepted: convert them with "
+                     "cv::convertPointsFromHomogeneous");
+    } else {
+        CV_Error(cv::Error::StsBadSize,
+                 prefix(fn, name) + "is " + shapeOf(m) +
+                     "; expected 2xN single-channel, 1xN or Nx1 two-channel points");
+    }
+    rows.convertTo(p.xy, CV_64F);
+
+    cv::Point bad;
+    if (!cv::checkRange(p.xy, true, &bad, -DBL_MAX, DBL_MAX)) {
+        std::ostringstream s;
+        s << prefix(fn, name) << "point " << bad.x << " is (" << p.xy(0, bad.x) << ", "
+          << p.xy(1, bad.x) << "): coordinates must be finite (NaN or Inf found)";
+        CV_Error(cv::Error::StsBadArg, s.str());
+    }
+    return p;
+}
+
+void readCamera(const cv::Mat &m, const char *fn, const std::string &name, double P[3][4])
+{
+    if (m.empty()) {
+        CV_Error(cv::Error::StsBadSize, prefix(fn, name) + "is empty; expected a 3x4 matrix");
+    }
+    if (m.dims != 2 || m.rows != 3 || m.cols != 4 || m.channels() != 1) {
+        CV_Error(cv::Error::StsBadSize, prefix(fn, name) + "is " + shapeOf(m) +
+                                            "; expected a 3x4 single-channel projection matrix");
+    }
+    if (m.depth() != CV_32F && m.depth() != CV_64F) {
+        CV_Error(cv::Error::StsUnsupportedFormat,
+                 prefix(fn, name) + "has depth " + depthName(m.depth()) +
+                     "; projection matrices must be CV_32F or CV_64F");
+    }
+    cv::Mat_<double> d;
+    m.convertTo(d, CV_64F);
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 4; c++) {
+            P[r][c] = d(r, c);
+        }
+    }
+}
+
+void initRig(optri_rig_t &rig, int n_views, const double P[][3][4], double f0,
+             optri_method_t method, const char *fn, const std::vector<std::string> &names)
+{
+    const optri_status_t s = optri_rig_init(&rig, n_views, P, f0);
+    const std::string blamed =
+        rig.bad_camera >= 0 && rig.bad_camera < static_cast<int>(names.size())
+            ? names[rig.bad_camera]
+            : std::string("a projection matrix");
+    switch (s) {
+    case OPTRI_OK:
+        return;
+    case OPTRI_ERR_NONFINITE:
+        CV_Error(cv::Error::StsBadArg,
+                 prefix(fn, blamed) + "holds NaN or Inf; projection matrices must be finite");
+    case OPTRI_ERR_CAMERA:
+        CV_Error(cv::Error::StsBadArg,
+                 prefix(fn, blamed) + "has rank < 3: it is not a projection matrix");
+    case OPTRI_ERR_OPTION:
+        CV_Error(cv::Error::StsOutOfRange,
+                 std::string(fn) + ": options.f0 must be positive and finite");
+    case OPTRI_DEGENERATE:
+        // The DLT of three or more views can still fix a point when only
+        // some centres coincide; the optimum cannot, so only it refuses.
+        if (method == OPTRI_METHOD_LINEAR) {
+            return;
+        }
+        CV_Error(cv::Error::StsBadArg,
+                 std::string(fn) +
+                     ": two camera centres coincide, so no 3-D point is determined (the "
+                     "projection matrices differ only by a homography)");
+    default:
+        throwStatus(s, fn, "the camera set");
+    }
+}
+
+void throwStatus(optri_status_t s, const char *fn, const std::string &what)
+{
+    int code = cv::Error::StsError;
+    switch (s) {
+    case OPTRI_ERR_NULL:
+        code = cv::Error::StsNullPtr;
+        break;
+    case OPTRI_ERR_SIZE:
+        code = cv::Error::StsBadSize;
+        break;
+    case OPTRI_ERR_NONFINITE:
+    case OPTRI_ERR_CAMERA:
+        code = cv::Error::StsBadArg;
+        break;
+    case OPTRI_ERR_OPTION:
+        code = cv::Error::StsOutOfRange;
+        break;
+    case OPTRI_ERR_UNSUPPORTED:
+        code = cv::Error::StsNotImplemented;
+        break;
+    default:
+        break;
+    }
+    CV_Error(code, std::string(fn) + ": " + what + ": " + optri_status_str(s) + " (optri status " +
+                       std::to_string(static_cast<int>(s)) + ")");
+}
+
+bool coreRefuses(const optri_rig_t &rig, const optri_options_t &opt,
+                 const std::vector<Points> &views)
+{
+    if (views.empty() || views[0].n() == 0) {
+        return false;
+    }
+    double x[OPTRI_MAX_VIEWS][2];
+    for (size_t k = 0; k < views.size() && k < OPTRI_MAX_VIEWS; k++) {
+        x[k][0] = views[k].xy(0, 0);
+        x[k][1] = views[k].xy(1, 0);
+    }
+    optri_result_t r;
+    return optri_rig_triangulate(&rig, &opt, x, &r) == OPTRI_ERR_UNSUPPORTED;
+}
+
+void writePoints(const cv::Mat_<double> &xy, const Points &like, cv::OutputArray out)
+{
+    const int n = xy.cols;
+    if (like.layout == Layout::Rows) {
+        if (n == 0) {
+            out.create(2, 0, like.depth);
+            return;
+        }
+        xy.convertTo(out, like.depth);
+        return;
+    }
+    const int type = CV_MAKETYPE(like.depth, 2);
+    if (n == 0) {
+        out.create(like.size, type);
+        return;
+    }
+    // 2xN -> Nx2 -> Nx1 two-channel, then the caller's 1xN or Nx1.
+    const cv::Mat pairs = cv::Mat(xy.t()).reshape(2, like.size.height == 1 ? 1 : n);
+    cv::Mat typed;
+    pairs.convertTo(typed, type);
+    out.create(typed.size(), type);
+    typed.copyTo(out.getMat());
+}
+
+void writeReports(const std::vector<double> &err, const std::vector<int> &status,
+                  const std::vector<int> &iters, cv::OutputArray errors, cv::OutputArray statuses,
+                  cv::OutputArray iterations)
+{
+    const int n = static_cast<int>(err.size());
+    if (errors.needed()) {
+        errors.create(1, n, CV_64F);
+        if (n > 0) {
+            cv::Mat(1, n, CV_64F, const_cast<double *>(err.data())).copyTo(errors.getMat());
+        }
+    }
+    if (statuses.needed()) {
+        statuses.create(1, n, CV_32S);
+        if (n > 0) {
+            cv::Mat(1, n, CV_32S, const_cast<int *>(status.data())).copyTo(statuses.getMat());
+        }
+    }
+    if (iterations.needed()) {
+        iterations.create(1, n, CV_32S);
+        if (n > 0) {
+            cv::Mat(1, n, CV_32S, const_cast<int *>(iters.data())).copyTo(iterations.getMat());
+        }
+    }
+}
+
+} // namespace detail
+} // namespace optri
