@@ -24,6 +24,11 @@
  * nothing is global, nothing prints: every function is re-entrant and a
  * const rig may be shared by any number of threads.
  *
+ * C callers: before C23, passing a `double P[3][3][4]` to a parameter
+ * declared `const double P_pix[][3][4]` draws a -Wpedantic warning
+ * (qualifiers of pointers to arrays); it is harmless, and a cast
+ * `(const double(*)[3][4])P` silences it.  C++ has no such issue.
+ *
  * Room to grow.  The rig holds up to OPTRI_MAX_VIEWS cameras so that N-view
  * correction can be added without changing a signature; today the optimal
  * method serves 2 and 3 views and the linear method any count.

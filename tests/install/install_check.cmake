@@ -1,0 +1,157 @@
+# Driver of the installation check, run as `cmake -DSTEP=... -P` by CTest
+# (see CMakeLists.txt here for the arguments).  Steps:
+#   install    cmake --install into WORK_DIR/prefix and check what landed
+#   cmake      build and run consumer/ with find_package(optri CONFIG)
+#   pkgconfig  build and run consumer/triangulate_exact_point.c with the
+#              flags of `pkg-config --cflags --libs optri`
+# Every failure is a FATAL_ERROR, which makes cmake -P exit non-zero.
+cmake_minimum_required(VERSION 3.19)
+
+set(PREFIX ${WORK_DIR}/prefix)
+set(PKGCONFIG_DIR ${PREFIX}/${LIBDIR}/pkgconfig)
+set(CMAKE_PKG_DIR ${PREFIX}/${LIBDIR}/cmake/optri)
+separate_arguments(EXTRA_FLAGS_LIST UNIX_COMMAND "${EXTRA_FLAGS}")
+
+# Run a command; on failure show its output and stop.
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n  ${ARGN}\n${out}")
+  endif()
+  message(STATUS "${what}: ok")
+endfunction()
+
+function(require_file path)
+  if(NOT EXISTS "${path}")
+    message(FATAL_ERROR "not installed: ${path}")
+  endif()
+endfunction()
+
+if(STEP STREQUAL "install")
+  file(REMOVE_RECURSE ${WORK_DIR})
+  run("cmake --install" ${CMAKE_COMMAND} --install ${OPTRI_BUILD_DIR} --prefix ${PREFIX})
+
+  # Every public header, unchanged.
+  file(GLOB _public RELATIVE ${OPTRI_SOURCE_DIR}/lib/include/optri
+       ${OPTRI_SOURCE_DIR}/lib/include/optri/*.h)
+  if(NOT _public)
+    message(FATAL_ERROR "no public headers found in ${OPTRI_SOURCE_DIR}/lib/include/optri")
+  endif()
+  foreach(_h IN LISTS _public)
+    set(_dst ${PREFIX}/${INCLUDEDIR}/optri/${_h})
+    require_file(${_dst})
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files
+                    ${OPTRI_SOURCE_DIR}/lib/include/optri/${_h} ${_dst} RESULT_VARIABLE _diff)
+    if(_diff)
+      message(FATAL_ERROR "installed ${_dst} differs from lib/include/optri/${_h}")
+    endif()
+  endforeach()
+
+  # Internal headers stay internal: none of lib/src/*.h may be installed.
+  file(GLOB _internal RELATIVE ${OPTRI_SOURCE_DIR}/lib/src ${OPTRI_SOURCE_DIR}/lib/src/*.h)
+  file(GLOB_RECURSE _installed_headers RELATIVE ${PREFIX} ${PREFIX}/*.h)
+  foreach(_f IN LISTS _installed_headers)
+    get_filename_component(_name ${_f} NAME)
+    if(_name IN_LIST _internal)
+      message(FATAL_ERROR "internal header lib/src/${_name} was installed as ${_f}")
+    endif()
+  endforeach()
+
+  # The library and both package descriptions.
+  file(GLOB _libs ${PREFIX}/${LIBDIR}/liboptri.a ${PREFIX}/${LIBDIR}/liboptri.so)
+  if(NOT _libs)
+    message(FATAL_ERROR "no liboptri.a or liboptri.so in ${PREFIX}/${LIBDIR}")
+  endif()
+  foreach(_f optriConfig.cmake optriConfigVersion.cmake optriTargets.cmake)
+    require_file(${CMAKE_PKG_DIR}/${_f})
+  endforeach()
+  require_file(${PKGCONFIG_DIR}/optri.pc)
+
+  # A package that names the build or source tree breaks as soon as either
+  # is deleted or the install is moved (DESTDIR, a .deb, --prefix).
+  file(GLOB _descr ${CMAKE_PKG_DIR}/*.cmake ${PKGCONFIG_DIR}/optri.pc)
+  foreach(_f IN LISTS _descr)
+    file(READ ${_f} _text)
+    foreach(_tree ${OPTRI_BUILD_DIR} ${OPTRI_SOURCE_DIR})
+      string(FIND "${_text}" "${_tree}" _at)
+      if(NOT _at EQUAL -1)
+        message(FATAL_ERROR "${_f} refers to ${_tree}")
+      endif()
+    endforeach()
+  endforeach()
+  message(STATUS "installed to ${PREFIX}: ${_public}, ${_libs}")
+
+elseif(STEP STREQUAL "cmake")
+  set(_bin ${WORK_DIR}/cmake-consumer)
+  file(REMOVE_RECURSE ${_bin})
+
+  # ---- the OpenCV component -----------------------------------------------
+  # Once the install tree holds the OpenCV layer (optriOpenCVTargets.cmake),
+  # the consumer must also build consumer/opencv_consumer.cpp against
+  # find_package(optri CONFIG REQUIRED COMPONENTS opencv) -> optri::opencv.
+  # That source file belongs to the OpenCV layer; see consumer/CMakeLists.txt.
+  set(_with_opencv OFF)
+  set(_programs triangulate_exact_point)
+  if(EXISTS ${CMAKE_PKG_DIR}/optriOpenCVTargets.cmake)
+    set(_with_opencv ON)
+    list(APPEND _programs opencv_consumer)
+  endif()
+
+  # Only the scratch prefix may satisfy find_package: no package registry,
+  # and the consumer itself checks that optri_DIR lies inside the prefix.
+  run("configure the CMake consumer"
+      ${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${_bin} -G ${GENERATOR}
+      -DCMAKE_BUILD_TYPE=Release
+      -DCMAKE_C_COMPILER=${C_COMPILER} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
+      "-DCMAKE_C_FLAGS=${EXTRA_FLAGS}" "-DCMAKE_CXX_FLAGS=${EXTRA_FLAGS}"
+      "-DCMAKE_EXE_LINKER_FLAGS=${EXTRA_FLAGS}"
+      -DCMAKE_PREFIX_PATH=${PREFIX}
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF
+      -DEXPECTED_PREFIX=${PREFIX} -DEXPECTED_VERSION=${EXPECTED_VERSION}
+      -DOPTRI_CONSUMER_OPENCV=${_with_opencv})
+  run("build the CMake consumer" ${CMAKE_COMMAND} --build ${_bin})
+  foreach(_p IN LISTS _programs)
+    run("run ${_p} (CMake package)" ${_bin}/${_p})
+  endforeach()
+
+elseif(STEP STREQUAL "pkgconfig")
+  set(_bin ${WORK_DIR}/pkgconfig-consumer)
+  file(REMOVE_RECURSE ${_bin})
+  file(MAKE_DIRECTORY ${_bin})
+  # PKG_CONFIG_PATH is searched before the system directories, so an optri
+  # installed elsewhere on the machine cannot stand in for this one.
+  set(ENV{PKG_CONFIG_PATH} ${PKGCONFIG_DIR})
+
+  execute_process(COMMAND ${PKG_CONFIG} --modversion optri RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE _version ERROR_VARIABLE _err OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT rc EQUAL 0 OR NOT _version STREQUAL EXPECTED_VERSION)
+    message(FATAL_ERROR "pkg-config --modversion optri: '${_version}' (want ${EXPECTED_VERSION}) ${_err}")
+  endif()
+  foreach(_what cflags libs)
+    execute_process(COMMAND ${PKG_CONFIG} --${_what} optri RESULT_VARIABLE rc
+                    OUTPUT_VARIABLE _out ERROR_VARIABLE _err OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "pkg-config --${_what} optri failed: ${_err}")
+    endif()
+    # The flags must point into the prefix the files were installed to, not
+    # the prefix the build was configured with.
+    string(FIND "${_out}" "${PREFIX}/" _at)
+    if(_at EQUAL -1)
+      message(FATAL_ERROR "pkg-config --${_what} optri gives '${_out}', nothing in ${PREFIX}")
+    endif()
+    separate_arguments(_${_what} UNIX_COMMAND "${_out}")
+    message(STATUS "pkg-config --${_what} optri: ${_out}")
+  endforeach()
+
+  # Strict C99 with warnings as errors: the public headers must be clean for
+  # a consumer that builds that way.
+  run("compile with pkg-config flags"
+      ${C_COMPILER} -std=c99 -Wall -Wextra -Wpedantic -Werror ${EXTRA_FLAGS_LIST} ${_cflags}
+      ${CONSUMER_DIR}/triangulate_exact_point.c -o ${_bin}/triangulate_exact_point ${_libs})
+  # For a shared liboptri: the consumer has no rpath into the prefix.
+  run("run triangulate_exact_point (pkg-config)"
+      ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${PREFIX}/${LIBDIR} ${_bin}/triangulate_exact_point)
+
+else()
+  message(FATAL_ERROR "unknown STEP '${STEP}' (install, cmake, pkgconfig)")
+endif()
