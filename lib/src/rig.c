@@ -294,16 +294,13 @@ static double candidate_pair(const optri_rig_t *rig, const optri_options_t *opt,
                              const double xn[][2], int i, int j, double Xh[4])
 {
     double F[3][3], xp[2][2], xhp[2][2];
-    double Pp[2][3][4];
     int it;
-    memcpy(Pp[0], rig->P[i], sizeof Pp[0]);
-    memcpy(Pp[1], rig->P[j], sizeof Pp[1]);
-    if (optri_fundamental(Pp[0], Pp[1], F) != OPTRI_OK)
+    if (optri_fundamental(rig->P[i], rig->P[j], F) != OPTRI_OK)
         return INFINITY;
     xp[0][0] = xn[i][0], xp[0][1] = xn[i][1], xp[1][0] = xn[j][0], xp[1][1] = xn[j][1];
-    if (optri_correct2(F, xp, opt, xhp, &it) < 0)
+    if (optri_correct2(F, xp, opt, xhp, &it) < 0 ||
+        !(optri_intersect2(rig->P[i], rig->P[j], xhp[0], xhp[1], Xh) > 0.0))
         return INFINITY;
-    optri_dlt(2, (const double(*)[3][4])Pp, (const double(*)[2])xhp, 1, Xh);
     double E = optri_reprojection_error(rig->n_views, rig->P, xn, Xh);
     optri_refine_point(rig->n_views, rig->P, xn, Xh, &E);
     return E;
