@@ -82,8 +82,7 @@ static int thread_count(int requested, size_t n)
 #endif
 
 optri_status_t optri_rig_triangulate_batch(const optri_rig_t *rig, const optri_options_t *opt,
-                                           size_t n, const double x_pix[][2],
-                                           optri_result_t *res)
+                                           size_t n, const double x_pix[][2], optri_result_t *res)
 {
     if (!rig || (n > 0 && (!x_pix || !res)))
         return OPTRI_ERR_NULL;

@@ -302,8 +302,8 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
                     s += J[r][q] * xt[q];
                 Fh[r] = s;
             }
-            st = opt->solver == OPTRI_SOLVER_NORMAL ? step_normal(J, Fh, xt)
-                                                    : step_paper(J, Fh, xt);
+            st =
+                opt->solver == OPTRI_SOLVER_NORMAL ? step_normal(J, Fh, xt) : step_paper(J, Fh, xt);
         }
         if (st != OPTRI_OK && st != OPTRI_NOT_CONVERGED) {
             *iters = it;

@@ -12,8 +12,7 @@
 /* 4x4 determinant of four rows, by 2x2 minors of the top and bottom halves
  * (Laplace expansion along the first two rows): 40 flops, no pivoting,
  * exact for the integer-like matrices of the tests. */
-static double det4_rows(const double a[4], const double b[4], const double c[4],
-                        const double d[4])
+static double det4_rows(const double a[4], const double b[4], const double c[4], const double d[4])
 {
     const double s0 = a[0] * b[1] - a[1] * b[0], c5 = c[2] * d[3] - c[3] * d[2];
     const double s1 = a[0] * b[2] - a[2] * b[0], c4 = c[1] * d[3] - c[3] * d[1];
@@ -61,20 +60,18 @@ optri_status_t optri_fundamental(const double P0[3][4], const double P1[3][4], d
      * into the order. */
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-            F[i][j] = det4_rows(P0[(i + 1) % 3], P0[(i + 2) % 3], P1[(j + 1) % 3],
-                                P1[(j + 2) % 3]);
+            F[i][j] = det4_rows(P0[(i + 1) % 3], P0[(i + 2) % 3], P1[(j + 1) % 3], P1[(j + 2) % 3]);
     if (normalize(&F[0][0], 9) == 0.0)
         return OPTRI_DEGENERATE;
     return OPTRI_OK;
 }
 
-optri_status_t optri_trifocal(const double P0[3][4], const double P1[3][4],
-                              const double P2[3][4], double T[3][3][3])
+optri_status_t optri_trifocal(const double P0[3][4], const double P1[3][4], const double P2[3][4],
+                              double T[3][3][3])
 {
     if (!P0 || !P1 || !P2 || !T)
         return OPTRI_ERR_NULL;
-    if (!all_finite(&P0[0][0], 12) || !all_finite(&P1[0][0], 12) ||
-        !all_finite(&P2[0][0], 12)) {
+    if (!all_finite(&P0[0][0], 12) || !all_finite(&P1[0][0], 12) || !all_finite(&P2[0][0], 12)) {
         for (int i = 0; i < 27; ++i)
             T[i / 9][(i / 3) % 3][i % 3] = NAN;
         return OPTRI_ERR_NONFINITE;

@@ -9,8 +9,8 @@
 
 #include "optri/svd.h"
 
-optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2],
-                         int normalize_rows, double Xh[4])
+optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2], int normalize_rows,
+                         double Xh[4])
 {
     double A[2 * OPTRI_MAX_VIEWS][4], S[4], V[4][4];
     for (int k = 0; k < n; ++k) {
@@ -184,8 +184,7 @@ static double gauss_newton_system(int n, const double P[][3][4], const double x[
     return E;
 }
 
-void optri_refine_point(int n, const double P[][3][4], const double x[][2], double Xh[4],
-                        double *E)
+void optri_refine_point(int n, const double P[][3][4], const double x[][2], double Xh[4], double *E)
 {
     /* Near infinity the inhomogeneous parametrisation breaks down; the
      * corrected points already describe such a point well. */

@@ -18,8 +18,8 @@
  * Returns OPTRI_OK, OPTRI_NOT_CONVERGED (SVD sweep cap) or OPTRI_DEGENERATE
  * (the two smallest singular values tie, so the point is not fixed).
  */
-optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2],
-                         int normalize_rows, double Xh[4]);
+optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2], int normalize_rows,
+                         double Xh[4]);
 
 /*
  * The meeting point of the rays of two consistent image points (x0 and x1
@@ -32,8 +32,8 @@ optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2],
  * three unit planes used, in [0, 1]; 0 (Xh untouched) when the rays
  * coincide.
  */
-double optri_intersect2(const double P0[3][4], const double P1[3][4],
-                                const double x0[2], const double x1[2], double Xh[4]);
+double optri_intersect2(const double P0[3][4], const double P1[3][4], const double x0[2],
+                        const double x1[2], double Xh[4]);
 
 /* Project Xh through P; returns the third coordinate (the projective depth
  * up to the sign of det M). */

@@ -56,8 +56,7 @@ static void camera_centre(const double P[3][4], double C[4])
         C[c] /= s;
 }
 
-optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[][3][4],
-                              double f0)
+optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[][3][4], double f0)
 {
     if (!rig || !P_pix)
         return OPTRI_ERR_NULL;
@@ -95,7 +94,7 @@ optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 4; ++c)
                 rig->P[k][r][c] /= fro;
-        const double (*M)[4] = rig->P[k];
+        const double(*M)[4] = rig->P[k];
         const double detM = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
                             M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
                             M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
@@ -250,8 +249,7 @@ static optri_status_t finish(const optri_rig_t *rig, const double x_pix[][2], co
  * converge onto a spurious component of the variety where all nine F_pq
  * vanish but the rays do not meet. */
 static double point_from_corrected(const optri_rig_t *rig, const double xn[][2],
-                                   const double xh[][2], int settled, double Xh[4],
-                                   int *consistent)
+                                   const double xh[][2], int settled, double Xh[4], int *consistent)
 {
     const int n = rig->n_views;
     double E_corr = 0.0;
@@ -431,9 +429,8 @@ optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const optri_options
     return triangulate_optimal(rig, opt, x_pix, res);
 }
 
-optri_status_t optri_triangulate(int n_views, const double P_pix[][3][4],
-                                 const double x_pix[][2], const optri_options_t *opt,
-                                 optri_result_t *res)
+optri_status_t optri_triangulate(int n_views, const double P_pix[][3][4], const double x_pix[][2],
+                                 const optri_options_t *opt, optri_result_t *res)
 {
     if (!res)
         return OPTRI_ERR_NULL;

@@ -22,7 +22,8 @@
 
 using namespace optri_test;
 
-namespace {
+namespace
+{
 
 const double kF0 = 600.0;
 
@@ -88,8 +89,9 @@ START_TEST(fundamental_rig_corrections_match_hartley_sturm)
                       "config %d: corrected points differ by %g px and optri's E %.12g is above "
                       "OpenCV's %.12g",
                       c, d, r.err_px2, E_cv);
-        ck_assert_msg(close(r.err_px2, (cfg.x[0] - oa).squaredNorm() + (cfg.x[1] - ob).squaredNorm(),
-                            1e-12, 1e-18),
+        ck_assert_msg(close(r.err_px2,
+                            (cfg.x[0] - oa).squaredNorm() + (cfg.x[1] - ob).squaredNorm(), 1e-12,
+                            1e-18),
                       "config %d: err_px2 is not the distance to the corrected points", c);
         worst_px = std::fmax(worst_px, d);
         worst_res = std::fmax(worst_res, epipolar_residual(F, oa, ob));
@@ -116,8 +118,8 @@ START_TEST(rank3_fundamental_is_used_through_its_rank2_projection)
     Eigen::Vector3d s = svd.singularValues();
     ck_assert(s(2) > 1e-8 * s(0));
     s(2) = 0.0;
-    const Eigen::Matrix3d F2 = D.inverse() * svd.matrixU() * s.asDiagonal() *
-                               svd.matrixV().transpose() * D.inverse();
+    const Eigen::Matrix3d F2 =
+        D.inverse() * svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose() * D.inverse();
     double Fa[3][3], x[2][2];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)

@@ -126,8 +126,8 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
         /* Everything touched without the GIL is owned by this call (x is a
          * private copy or the caller's contiguous float64 array, only read),
          * so no Python object is used while other threads run. */
-        Py_BEGIN_ALLOW_THREADS
-        bst = optri_rig_triangulate_batch(rig, &opt, m, xin + i0 * (size_t)nv, buf);
+        Py_BEGIN_ALLOW_THREADS bst =
+            optri_rig_triangulate_batch(rig, &opt, m, xin + i0 * (size_t)nv, buf);
         for (size_t i = 0; bst == OPTRI_OK && i < m; ++i) {
             const optri_result_t *r = &buf[i];
             const size_t g = i0 + i;
@@ -142,9 +142,8 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
             }
         }
         Py_END_ALLOW_THREADS
-        /* Between chunks, with the GIL back: Ctrl-C stops a long batch. */
-        if (PyErr_CheckSignals() < 0)
-            goto done;
+            /* Between chunks, with the GIL back: Ctrl-C stops a long batch. */
+            if (PyErr_CheckSignals() < 0) goto done;
     }
     if (bst != OPTRI_OK) {
         if (bst == OPTRI_ERR_UNSUPPORTED)
@@ -168,26 +167,25 @@ done:
 }
 
 PyDoc_STRVAR(triangulate_doc,
-"triangulate(Ps, x, method, f0, solver, max_iterations, tol)\n"
-"    -> (X, err_px2, status, iterations, corrected, rig_status)\n"
-"\n"
-"The core's batch call.  Ps: (V, 3, 4) pixel projection matrices, 2 <= V <=\n"
-"MAX_VIEWS.  x: (N, V, 2) pixel points, point i in view k at x[i, k].\n"
-"method: 0 optimal, 1 linear; solver: 0 paper (9x9), 1 normal (6x6), 2 fast.\n"
-"Returns float64 X (N, 3), err_px2 (N,), corrected (N, V, 2), int32\n"
-"status (N,) and iterations (N,), and the status of optri_rig_init()\n"
-"(0, or 3 = degenerate: coincident centres).  Use optri.triangulate().");
+             "triangulate(Ps, x, method, f0, solver, max_iterations, tol)\n"
+             "    -> (X, err_px2, status, iterations, corrected, rig_status)\n"
+             "\n"
+             "The core's batch call.  Ps: (V, 3, 4) pixel projection matrices, 2 <= V <=\n"
+             "MAX_VIEWS.  x: (N, V, 2) pixel points, point i in view k at x[i, k].\n"
+             "method: 0 optimal, 1 linear; solver: 0 paper (9x9), 1 normal (6x6), 2 fast.\n"
+             "Returns float64 X (N, 3), err_px2 (N,), corrected (N, V, 2), int32\n"
+             "status (N,) and iterations (N,), and the status of optri_rig_init()\n"
+             "(0, or 3 = degenerate: coincident centres).  Use optri.triangulate().");
 
 static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwargs)
 {
-    static char *kwlist[] = {"Ps", "x", "method", "f0", "solver", "max_iterations", "tol",
-                             NULL};
+    static char *kwlist[] = {"Ps", "x", "method", "f0", "solver", "max_iterations", "tol", NULL};
     PyObject *Ps_obj, *x_obj;
     int method, solver, max_iterations;
     double f0, tol;
     (void)self;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOidiid:triangulate", kwlist, &Ps_obj,
-                                     &x_obj, &method, &f0, &solver, &max_iterations, &tol))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOidiid:triangulate", kwlist, &Ps_obj, &x_obj,
+                                     &method, &f0, &solver, &max_iterations, &tol))
         return NULL;
     if (method != OPTRI_METHOD_OPTIMAL && method != OPTRI_METHOD_LINEAR) {
         PyErr_Format(PyExc_ValueError, "method must be %d (optimal) or %d (linear), got %d",
@@ -223,8 +221,8 @@ static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwar
         goto done;
     }
     if (ps[0] < 2 || ps[0] > OPTRI_MAX_VIEWS) {
-        PyErr_Format(PyExc_ValueError, "Ps: %zd cameras; optri takes 2 to %d",
-                     (Py_ssize_t)ps[0], OPTRI_MAX_VIEWS);
+        PyErr_Format(PyExc_ValueError, "Ps: %zd cameras; optri takes 2 to %d", (Py_ssize_t)ps[0],
+                     OPTRI_MAX_VIEWS);
         goto done;
     }
     const int nv = (int)ps[0];
@@ -260,7 +258,6 @@ static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwar
     opt.tol = tol;
     ret = run_rig(&rig, &opt, x, method, rst);
 
-
 done:
     Py_XDECREF(Ps);
     Py_XDECREF(x);
@@ -268,13 +265,13 @@ done:
 }
 
 PyDoc_STRVAR(correct_doc,
-"correct(F, x, f0) -> (X, err_px2, status, iterations, corrected, 0)\n"
-"\n"
-"Optimal correction of matches for a fundamental matrix alone\n"
-"(optri_rig_init_fundamental).  F: (3, 3) pixel F in the core's convention\n"
-"x0^T F x1 = 0 (the transpose of OpenCV's).  x: (N, 2, 2) pixel points.\n"
-"X is in the projective frame of the canonical pair.  Use\n"
-"optri.correctMatches().");
+             "correct(F, x, f0) -> (X, err_px2, status, iterations, corrected, 0)\n"
+             "\n"
+             "Optimal correction of matches for a fundamental matrix alone\n"
+             "(optri_rig_init_fundamental).  F: (3, 3) pixel F in the core's convention\n"
+             "x0^T F x1 = 0 (the transpose of OpenCV's).  x: (N, 2, 2) pixel points.\n"
+             "X is in the projective frame of the canonical pair.  Use\n"
+             "optri.correctMatches().");
 
 static PyObject *core_correct(PyObject *self, PyObject *args)
 {
@@ -307,8 +304,7 @@ static PyObject *core_correct(PyObject *self, PyObject *args)
         if (rst == OPTRI_ERR_NONFINITE)
             PyErr_SetString(PyExc_ValueError, "F holds NaN or Inf");
         else if (rst == OPTRI_ERR_CAMERA)
-            PyErr_SetString(PyExc_ValueError,
-                            "F has rank below 2: it is not a fundamental matrix");
+            PyErr_SetString(PyExc_ValueError, "F has rank below 2: it is not a fundamental matrix");
         else if (rst == OPTRI_ERR_OPTION)
             value_error_double("f0 must be positive and finite", f0);
         else
@@ -323,8 +319,9 @@ done:
     return ret;
 }
 
-PyDoc_STRVAR(status_str_doc,
-"status_str(code) -> str\n\nThe core's short name for a status code (optri_status_str).");
+PyDoc_STRVAR(
+    status_str_doc,
+    "status_str(code) -> str\n\nThe core's short name for a status code (optri_status_str).");
 
 static PyObject *core_status_str(PyObject *self, PyObject *arg)
 {
@@ -336,28 +333,34 @@ static PyObject *core_status_str(PyObject *self, PyObject *arg)
 }
 
 PyDoc_STRVAR(options_default_doc,
-"options_default() -> dict\n\nThe core's default options (optri_options_default).");
+             "options_default() -> dict\n\nThe core's default options (optri_options_default).");
 
 static PyObject *core_options_default(PyObject *self, PyObject *unused)
 {
     (void)self, (void)unused;
     const optri_options_t o = optri_options_default();
-    return Py_BuildValue("{s:i,s:i,s:i,s:d}", "method", (int)o.method, "solver",
-                         (int)o.solver, "max_iterations", o.max_iterations, "tol", o.tol);
+    return Py_BuildValue("{s:i,s:i,s:i,s:d}", "method", (int)o.method, "solver", (int)o.solver,
+                         "max_iterations", o.max_iterations, "tol", o.tol);
 }
 
 static PyMethodDef core_methods[] = {
-    {"triangulate", (PyCFunction)(void (*)(void))core_triangulate,
-     METH_VARARGS | METH_KEYWORDS, triangulate_doc},
+    {"triangulate", (PyCFunction)(void (*)(void))core_triangulate, METH_VARARGS | METH_KEYWORDS,
+     triangulate_doc},
     {"correct", core_correct, METH_VARARGS, correct_doc},
     {"status_str", core_status_str, METH_O, status_str_doc},
     {"options_default", core_options_default, METH_NOARGS, options_default_doc},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef core_module = {
-    PyModuleDef_HEAD_INIT, "optri._core",
-    "The C layer of optri: the core's batch triangulation, GIL released.", -1, core_methods,
-    NULL, NULL, NULL, NULL};
+    PyModuleDef_HEAD_INIT,
+    "optri._core",
+    "The C layer of optri: the core's batch triangulation, GIL released.",
+    -1,
+    core_methods,
+    NULL,
+    NULL,
+    NULL,
+    NULL};
 
 PyMODINIT_FUNC PyInit__core(void)
 {

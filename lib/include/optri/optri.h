@@ -81,9 +81,9 @@ typedef enum optri_solver {
 /* Options in.  Get the defaults from optri_options_default(), then change
  * what you need. */
 typedef struct optri_options {
-    optri_method_t method;  /* default OPTRI_METHOD_OPTIMAL                  */
-    optri_solver_t solver;  /* default OPTRI_SOLVER_FAST                     */
-    int max_iterations;     /* correction iterations, default 50, >= 1      */
+    optri_method_t method; /* default OPTRI_METHOD_OPTIMAL                  */
+    optri_solver_t solver; /* default OPTRI_SOLVER_FAST                     */
+    int max_iterations;    /* correction iterations, default 50, >= 1      */
     /* Stop when |E - E_prev| <= tol * E_prev (E in any unit).  The default
      * 1e-12 is four orders above rounding: the iteration converges
      * quadratically, so one step past the paper's absolute 1e-10 already
@@ -152,8 +152,7 @@ typedef struct optri_rig {
  * On OPTRI_ERR_NONFINITE and OPTRI_ERR_CAMERA, rig->bad_camera is the index
  * of the offending matrix; otherwise it is -1.
  */
-optri_status_t optri_rig_init(optri_rig_t *rig, int n_views,
-                              const double P_pix[][3][4], double f0);
+optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[][3][4], double f0);
 
 /*
  * Describe a camera pair by its fundamental matrix alone, for optimal
@@ -179,14 +178,14 @@ optri_status_t optri_rig_init_fundamental(optri_rig_t *rig, const double F_pix[3
 
 /* Per-point result out. */
 typedef struct optri_result {
-    double X_world[3];   /* the 3-D point, in the frame of the P matrices   */
+    double X_world[3]; /* the 3-D point, in the frame of the P matrices   */
     /* The same point, homogeneous and of unit norm, w >= 0: finite even
      * where X_world is not (a point at infinity has w = 0). */
     double X_h[4];
     /* Corrected pixel points: the projections of X_world, one per view.   */
     double x_corr_pix[OPTRI_MAX_VIEWS][2];
-    double err_px2;      /* sum_k ||x_k - x_corr_k||^2, pixels^2           */
-    int iterations;      /* correction iterations (0 for linear)            */
+    double err_px2; /* sum_k ||x_k - x_corr_k||^2, pixels^2           */
+    int iterations; /* correction iterations (0 for linear)            */
     optri_status_t status;
 } optri_result_t;
 
@@ -208,10 +207,8 @@ typedef struct optri_result {
  *   OPTRI_ERR_NULL, OPTRI_ERR_NONFINITE (a point is NaN/Inf),
  *   OPTRI_ERR_OPTION, OPTRI_ERR_UNSUPPORTED (optimal with > 3 views).
  */
-optri_status_t optri_rig_triangulate(const optri_rig_t *rig,
-                                     const optri_options_t *opt,
-                                     const double x_pix[][2],
-                                     optri_result_t *res);
+optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const optri_options_t *opt,
+                                     const double x_pix[][2], optri_result_t *res);
 
 /*
  * Triangulate n points for one rig.
@@ -224,20 +221,16 @@ optri_status_t optri_rig_triangulate(const optri_rig_t *rig,
  * @return OPTRI_OK when the arguments are valid (each point's outcome is in
  *         its res[i].status), else the caller error (nothing written).
  */
-optri_status_t optri_rig_triangulate_batch(const optri_rig_t *rig,
-                                           const optri_options_t *opt,
-                                           size_t n, const double x_pix[][2],
-                                           optri_result_t *res);
+optri_status_t optri_rig_triangulate_batch(const optri_rig_t *rig, const optri_options_t *opt,
+                                           size_t n, const double x_pix[][2], optri_result_t *res);
 
 /*
  * One-shot convenience: optri_rig_init() followed by optri_rig_triangulate().
  * Prefer the rig for more than a few points.  A rig error is returned (and
  * stored in res->status) as is.
  */
-optri_status_t optri_triangulate(int n_views, const double P_pix[][3][4],
-                                 const double x_pix[][2],
-                                 const optri_options_t *opt,
-                                 optri_result_t *res);
+optri_status_t optri_triangulate(int n_views, const double P_pix[][3][4], const double x_pix[][2],
+                                 const optri_options_t *opt, optri_result_t *res);
 
 #ifdef __cplusplus
 }

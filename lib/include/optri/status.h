@@ -25,12 +25,12 @@ typedef enum optri_status {
     OPTRI_ERR_UNSUPPORTED = -6, /* a valid request this version cannot serve yet  */
 
     /* Numerical outcomes (positive): outputs are filled in. */
-    OPTRI_NOT_CONVERGED = 1,    /* iteration cap reached or oscillation detected  */
-    OPTRI_BEHIND_CAMERA = 2,    /* the point is in front of some cameras and
-                                   behind others (depth signs disagree)           */
-    OPTRI_DEGENERATE = 3        /* the geometry does not fix the point: parallel
-                                   rays, coincident camera centres, a point at
-                                   infinity                                       */
+    OPTRI_NOT_CONVERGED = 1, /* iteration cap reached or oscillation detected  */
+    OPTRI_BEHIND_CAMERA = 2, /* the point is in front of some cameras and
+                                behind others (depth signs disagree)           */
+    OPTRI_DEGENERATE = 3     /* the geometry does not fix the point: parallel
+                                rays, coincident camera centres, a point at
+                                infinity                                       */
 } optri_status_t;
 
 /* A short lower-case name for s, e.g. "ok", "not_converged", "bad_input"
