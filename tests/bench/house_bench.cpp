@@ -93,13 +93,7 @@ bool run_house(const Options &o)
     std::vector<Contender> cs;
     auto add = [&cs](const char *group, const std::string &id, const std::string &label, size_t n,
                      std::function<void(Laps &)> run) {
-        Contender c;
-        c.id = id;
-        c.label = label;
-        c.group = group;
-        c.points = n;
-        c.run = std::move(run);
-        cs.push_back(c);
+        return add_contender(cs, group, id, label, n, std::move(run));
     };
     add(kHouse2, "h2o", "optri::triangulatePoints, two-view form", k2 * h2.n, [&](Laps &) {
         for (size_t i = 0; i < k2; i++) {

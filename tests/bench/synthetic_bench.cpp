@@ -176,14 +176,7 @@ int run_synthetic(const Options &o)
     cv::Mat out2, out3, cv_out, cm0, cm1, cm_out, r_out, rcm0, rcm1, rcm_out, r_optri;
     auto add = [&cs](const char *group, const std::string &id, const std::string &label, size_t n,
                      std::function<void(Laps &)> run) {
-        Contender c;
-        c.id = id;
-        c.label = label;
-        c.group = group;
-        c.points = n;
-        c.run = std::move(run);
-        cs.push_back(c);
-        return &cs.back();
+        return add_contender(cs, group, id, label, n, std::move(run));
     };
     add(kDropIn, "o2", "two-view form, views 0, 1", o.points, [&](Laps &) {
         optri::triangulatePoints(g3.cvP[0], g3.cvP[1], g3.pts[0], g3.pts[1], out2);

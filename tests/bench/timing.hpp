@@ -59,6 +59,22 @@ struct Contender {
     std::function<void(Laps &)> run;
 };
 
+/* Appends a contender to cs; the pointer (valid until the next append)
+ * lets the caller add steps. */
+inline Contender *add_contender(std::vector<Contender> &cs, const char *group,
+                                const std::string &id, const std::string &label, size_t n,
+                                std::function<void(Laps &)> run)
+{
+    Contender c;
+    c.id = id;
+    c.label = label;
+    c.group = group;
+    c.points = n;
+    c.run = std::move(run);
+    cs.push_back(std::move(c));
+    return &cs.back();
+}
+
 /* Per-point times of one row, microseconds. */
 struct Row {
     std::string id, label, group;

@@ -15,6 +15,7 @@
  */
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -116,29 +117,30 @@ void check_chi2_mean(const Sample &s, int dof, const char *what)
 
 } // namespace
 
-START_TEST(planar_grid_experiment_has_chi2_means_and_optimal_beats_linear)
+/* The paper's claims for one experiment: chi^2 means of 3 and 1, and the
+ * optimal method ahead of the linear one in RMS 3-D error and mean E. */
+static void check_experiment(const Scene &scene, const char *name, std::uint64_t seed)
 {
-    Experiment e = run(planar_grid_scene(), "planar grid, collinear cameras", 5001);
-    check_chi2_mean(e.opt3, 3, "planar grid, 3 views");
-    check_chi2_mean(e.opt2, 1, "planar grid, 2 views");
+    Experiment e = run(scene, name, seed);
+    const std::string n(name), short_name = n.substr(0, n.find(','));
+    check_chi2_mean(e.opt3, 3, (short_name + ", 3 views").c_str());
+    check_chi2_mean(e.opt2, 1, (short_name + ", 2 views").c_str());
     ck_assert_msg(e.opt3.rms() < e.lin3.rms(), "3 views: optimal RMS %.6g >= linear %.6g",
                   e.opt3.rms(), e.lin3.rms());
     ck_assert_msg(e.opt2.rms() < e.lin2.rms(), "2 views: optimal RMS %.6g >= linear %.6g",
                   e.opt2.rms(), e.lin2.rms());
     ck_assert_msg(e.opt3.mean() < e.lin3.mean(), "3 views: optimal mean E above linear's");
 }
+
+START_TEST(planar_grid_experiment_has_chi2_means_and_optimal_beats_linear)
+{
+    check_experiment(planar_grid_scene(), "planar grid, collinear cameras", 5001);
+}
 END_TEST
 
 START_TEST(curved_grid_experiment_has_chi2_means_and_optimal_beats_linear)
 {
-    Experiment e = run(curved_grid_scene(), "curved grid, surrounding cameras", 5002);
-    check_chi2_mean(e.opt3, 3, "curved grid, 3 views");
-    check_chi2_mean(e.opt2, 1, "curved grid, 2 views");
-    ck_assert_msg(e.opt3.rms() < e.lin3.rms(), "3 views: optimal RMS %.6g >= linear %.6g",
-                  e.opt3.rms(), e.lin3.rms());
-    ck_assert_msg(e.opt2.rms() < e.lin2.rms(), "2 views: optimal RMS %.6g >= linear %.6g",
-                  e.opt2.rms(), e.lin2.rms());
-    ck_assert_msg(e.opt3.mean() < e.lin3.mean(), "3 views: optimal mean E above linear's");
+    check_experiment(curved_grid_scene(), "curved grid, surrounding cameras", 5002);
 }
 END_TEST
 

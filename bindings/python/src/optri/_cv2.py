@@ -77,20 +77,28 @@ def triangulatePoints(projMatr1, projMatr2, projPoints1, projPoints2, points4D=N
     f = "triangulatePoints"
     P1 = _checks.camera(projMatr1, "projMatr1")
     P2 = _checks.camera(projMatr2, "projMatr2")
-    a = _float_points(projPoints1, "projPoints1", f)
-    b = _float_points(projPoints2, "projPoints2", f)
-    _same_dtype(a, b, ("projPoints1", "projPoints2"), f)
-    x1 = _triangulate_form(a, "projPoints1")
-    x2 = _triangulate_form(b, "projPoints2")
-    if len(x1) != len(x2):
-        raise ValueError(f"projPoints1 has {len(x1)} points but projPoints2 has {len(x2)}")
-    x = np.stack([x1, x2], axis=1).astype(np.float64)
+    a, b, x = _point_pair(projPoints1, projPoints2, ("projPoints1", "projPoints2"), f,
+                          _triangulate_form)
     res = run(np.stack([P1, P2]), x, "optimal", _core.DEFAULT_F0,
               names=("projMatr1", "projMatr2"))
-    out = _output(points4D, "points4D", (4, len(x1)), a.dtype)
+    out = _output(points4D, "points4D", (4, len(x)), a.dtype)
     out[:3] = res.points.T
     out[3] = 1.0
     return out
+
+
+def _point_pair(p1, p2, names, f, form):
+    """Both views' points, checked alike: (a, b) as given (for the output's
+    shape and dtype) and x (N, 2, 2) float64 for the core.  `form` reads one
+    array into (N, 2) or raises naming it."""
+    a = _float_points(p1, names[0], f)
+    b = _float_points(p2, names[1], f)
+    _same_dtype(a, b, names, f)
+    x1 = form(a, names[0])
+    x2 = form(b, names[1])
+    if len(x1) != len(x2):
+        raise ValueError(f"{names[0]} has {len(x1)} points but {names[1]} has {len(x2)}")
+    return a, b, np.stack([x1, x2], axis=1).astype(np.float64)
 
 
 def _output(given, name: str, shape: tuple, dtype) -> np.ndarray:
@@ -143,14 +151,7 @@ def correctMatches(F, points1, points2, newPoints1=None, newPoints2=None):
     Fa = Fa.astype(np.float64)
     if not np.isfinite(Fa).all():
         raise ValueError("F holds NaN or Inf")
-    a = _float_points(points1, "points1", f)
-    b = _float_points(points2, "points2", f)
-    _same_dtype(a, b, ("points1", "points2"), f)
-    x1 = _correct_form(a, "points1")
-    x2 = _correct_form(b, "points2")
-    if len(x1) != len(x2):
-        raise ValueError(f"points1 has {len(x1)} points but points2 has {len(x2)}")
-    x = np.stack([x1, x2], axis=1).astype(np.float64)
+    a, b, x = _point_pair(points1, points2, ("points1", "points2"), f, _correct_form)
     # The core's convention is x0^T F x1 = 0 with x0 = points1: OpenCV's F
     # transposed.  The core builds the canonical camera pair of F itself.
     corrected = _core.correct(Fa.T, x, _core.DEFAULT_F0)[4]
