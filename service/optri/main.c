@@ -77,10 +77,13 @@ static int init_rig(const cli_args_t *args, const double P_pix[][3][4], optri_ri
         for (k = 0; k < args->n_cameras; k++) {
             fprintf(stderr, " %s", args->camera_paths[k]);
         }
-        fputs(args->method == OPTRI_METHOD_OPTIMAL
-                  ? "); the optimal method needs every camera to have its own centre (the "
-                    "linear method needs two distinct ones)\n"
-                  : "); the linear method needs at least two distinct centres\n",
+        /* Which rule the core applied (optri_rig_supports): all centres
+         * are one, or a two- or three-view optimal rig has a shared one. */
+        fputs(rig->n_centres < 2
+                  ? "); every camera has the same centre, so no point is determined\n"
+                  : "); the optimal method with two or three cameras needs every camera to "
+                    "have its own centre (--method linear, or a fourth camera, needs only two "
+                    "distinct ones)\n",
               stderr);
         return -1;
     default:

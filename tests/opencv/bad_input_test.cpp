@@ -276,6 +276,12 @@ START_TEST(a_rig_the_method_cannot_use_is_refused_and_linear_needs_two_distinct_
     const std::vector<cv::Mat> Pone = {v.P1, H * v.P1, 2.0 * v.P1};
     expect_error("linear, every centre the same", cv::Error::StsBadArg, {"all camera centres"},
                  [&] { optri::triangulatePoints(x, Pone, out, lin); });
+    // Four views of one centre: the optimal method's verdict names the same
+    // cause (from four views on it too needs only two distinct centres).
+    const std::vector<cv::Mat> P4 = {v.P1, H * v.P1, 2.0 * v.P1, -1.0 * v.P1};
+    const std::vector<cv::Mat> x4 = {x[0], x[0], x[0], x[0]};
+    expect_error("optimal, four views of one centre", cv::Error::StsBadArg, {"all camera centres"},
+                 [&] { optri::triangulatePoints(x4, P4, out); });
 }
 END_TEST
 

@@ -219,6 +219,14 @@ def test_linear_method_needs_only_two_distinct_centres(rng):
     res = optri.triangulate([P1, P2, P3], xs, method="linear")
     assert (res.status == Status.OK).all()
     np.testing.assert_allclose(res.points, X, atol=1e-9)
+    # A fourth, distinct view lets the optimal method serve the rig too.
+    P4 = camera(rotation((0.2, 0, 0)), (0, 2, 0))
+    res4 = optri.triangulate([P1, P2, P3, P4], xs + [project(P4, X)])
+    assert res4.method == "optimal" and (res4.status == Status.OK).all()
+    np.testing.assert_allclose(res4.points, X, atol=1e-9)
+    # Every view at one centre: named as such.
+    with pytest.raises(ValueError, match="all camera centres coincide"):
+        optri.triangulate([P1, P2, 2 * P1, -P2], [xs[0], xs[1], xs[0], xs[1]])
 
 
 def test_threads_do_not_change_the_answer(rng):

@@ -177,9 +177,12 @@ void requireSupported(const optri_rig_t &rig, optri_method_t method, const char 
     case OPTRI_DEGENERATE:
         CV_Error(cv::Error::StsBadArg,
                  std::string(fn) +
-                     (method == OPTRI_METHOD_OPTIMAL
-                          ? ": two camera centres coincide, so the optimal method determines no "
-                            "3-D point (Method::Linear needs only two distinct centres)"
+                     // Which rule the core applied: all centres are one, or a
+                     // two- or three-view optimal rig has a shared one.
+                     (rig.n_centres >= 2
+                          ? ": two camera centres coincide, so the optimal method with two or "
+                            "three views determines no 3-D point (Method::Linear, or a fourth "
+                            "view, needs only two distinct centres)"
                           : ": all camera centres coincide, so no 3-D point is determined (the "
                             "projection matrices differ only by a homography)"));
     case OPTRI_ERR_UNSUPPORTED:

@@ -243,9 +243,12 @@ static void raise_rig(const optri_rig_t *rig, optri_status_t st, optri_method_t 
         Py_DECREF(nm);
     } else if (st == OPTRI_DEGENERATE) {
         PyErr_SetString(PyExc_ValueError,
-                        method == OPTRI_METHOD_OPTIMAL
-                            ? "two camera centres coincide, so the optimal method determines no "
-                              "3-D point (method='linear' needs only two distinct centres)"
+                        /* Which rule the core applied: all centres are one, or a
+                         * two- or three-view optimal rig has a shared one. */
+                        rig->n_centres >= 2
+                            ? "two camera centres coincide, so the optimal method with two or "
+                              "three views determines no 3-D point (method='linear', or a "
+                              "fourth view, needs only two distinct centres)"
                             : "all camera centres coincide, so no 3-D point is determined (the "
                               "matrices differ only by a homography)");
     } else if (st == OPTRI_ERR_UNSUPPORTED) {
