@@ -17,12 +17,19 @@ struct Options {
     int reps = 7;                // timed repetitions (after one warm-up)
     double sigma = 1.0;          // pixel noise, per coordinate
     size_t house_points = 30000; // house observations per timed run (tracks x calls)
+    size_t nview_points = 25000; // points of the N-view part, per view count
     std::string house_dir;       // empty: skip the house part
+    std::string only;            // empty: every part; else synthetic, nview or house
     bool strict = false;         // exit status 1 when a target fails
 };
 
 /* Runs, prints and returns the number of targets that failed. */
 int run_synthetic(const Options &o);
+
+/* Runs and prints the N-view part (2 .. 16 views, full and partial tracks,
+ * optimal and linear, beside cv::triangulatePoints); returns the number of
+ * targets that failed. */
+int run_nview(const Options &o);
 
 /* Runs and prints the Model House part; false (after a message) if the
  * data cannot be read. */

@@ -37,26 +37,32 @@ namespace
 void usage(const Options &d)
 {
     std::printf(
-        "usage: optri_bench [--points N] [--reps R] [--slow-points M] [--house DIR | --no-house]\n"
-        "                   [--quick] [--strict] [--help]\n"
+        "usage: optri_bench [--points N] [--reps R] [--slow-points M] [--nview-points M]\n"
+        "                   [--house DIR | --no-house] [--only PART] [--quick] [--strict] "
+        "[--help]\n"
         "\n"
         "Times optri (batch API and OpenCV drop-in) against cv::triangulatePoints and\n"
         "cv::correctMatches on the same sigma = %g px noisy points, one thread unless stated,\n"
         "and prints Markdown tables (median, min, max per-point microseconds over R\n"
         "interleaved repetitions after one warm-up), the target ratios of issue 5 with\n"
-        "PASS/FAIL, the accuracy reached, and the same on the Oxford Model House tracks.\n"
+        "PASS/FAIL, the accuracy reached, then 2 .. 16 views (full and partial tracks,\n"
+        "forward motion) against optri's linear method, and the Oxford Model House tracks.\n"
         "\n"
         "  --points N        synthetic points per run, 1 .. 10^7 (default %zu)\n"
         "  --reps R          timed repetitions, 1 .. 1000 (default %d)\n"
         "  --slow-points M   points for the slow solvers, OPTRI_SOLVER_PAPER and _NORMAL\n"
         "                    (default %zu; a subset of the same points)\n"
+        "  --nview-points M  points of each N-view row (default %zu; forward motion: at most\n"
+        "                    1000)\n"
+        "  --only PART       run one part: synthetic (2 and 3 views), nview or house\n"
         "  --house DIR       Model House directory (default: $OPTRI_HOUSE_DIR, else the\n"
         "                    build's %s)\n"
         "  --no-house        skip the Model House part\n"
-        "  --quick           smoke run: 5000 points, 3 reps, 1000 slow-solver points\n"
+        "  --quick           smoke run: 5000 points, 3 reps, 1000 slow-solver points,\n"
+        "                    2000 N-view points\n"
         "  --strict          exit with status 1 when a target fails (default: 0)\n"
         "  --help            this text\n",
-        d.sigma, d.points, d.reps, d.slow_points, OPTRI_HOUSE_DIR);
+        d.sigma, d.points, d.reps, d.slow_points, d.nview_points, OPTRI_HOUSE_DIR);
 }
 
 /* A decimal count in [1, hi]; the caps keep the result buffers
@@ -79,7 +85,7 @@ int parse(int argc, char **argv, Options &o)
     const Options d;
     const char *env = std::getenv("OPTRI_HOUSE_DIR");
     o.house_dir = env && *env ? env : OPTRI_HOUSE_DIR;
-    bool points_set = false, slow_set = false, reps_set = false;
+    bool points_set = false, slow_set = false, reps_set = false, nview_set = false;
     for (int i = 1; i < argc; i++) {
         const std::string a = argv[i];
         const bool has_value = i + 1 < argc;
@@ -98,6 +104,9 @@ int parse(int argc, char **argv, Options &o)
                 o.reps = 3;
             }
             o.house_points = 3000;
+            if (!nview_set) {
+                o.nview_points = 2000;
+            }
         } else if (a == "--strict") {
             o.strict = true;
         } else if (a == "--no-house") {
@@ -112,13 +121,22 @@ int parse(int argc, char **argv, Options &o)
             o.slow_points = static_cast<size_t>(v);
             slow_set = true;
             i++;
+        } else if (a == "--nview-points" && has_value && parse_count(argv[i + 1], 10000000, v)) {
+            o.nview_points = static_cast<size_t>(v);
+            nview_set = true;
+            i++;
+        } else if (a == "--only" && has_value &&
+                   (std::strcmp(argv[i + 1], "synthetic") == 0 ||
+                    std::strcmp(argv[i + 1], "nview") == 0 ||
+                    std::strcmp(argv[i + 1], "house") == 0)) {
+            o.only = argv[++i];
         } else if (a == "--reps" && has_value && parse_count(argv[i + 1], 1000, v)) {
             o.reps = static_cast<int>(v);
             reps_set = true;
             i++;
         } else {
-            const bool takes_value =
-                a == "--points" || a == "--reps" || a == "--slow-points" || a == "--house";
+            const bool takes_value = a == "--points" || a == "--reps" || a == "--slow-points" ||
+                                     a == "--nview-points" || a == "--only" || a == "--house";
             std::fprintf(stderr, "optri_bench: %s '%s' (see --help)\n",
                          takes_value ? "missing or bad value for" : "unknown argument", a.c_str());
             return 1;
@@ -133,13 +151,14 @@ void header(const Options &o)
     std::printf("# optri_bench\n\n");
     std::printf("machine:   %s, %d online cores, load average %s (1, 5, 15 min) at start\n",
                 m.cpu_model.c_str(), m.cores, optri_bench::load_average().c_str());
-    std::printf("software:  optri %d.%d.%d, OpenCV %s (cv::setNumThreads(1)), %s, build type %s\n",
-                OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR, OPTRI_VERSION_PATCH, CV_VERSION,
-                "gcc " __VERSION__, *OPTRI_BENCH_BUILD_TYPE ? OPTRI_BENCH_BUILD_TYPE : "(none)");
-    std::printf("input:     %zu points (PAPER and NORMAL solvers: the first %zu), sigma = %g px, "
-                "%d repetitions "
-                "after 1 warm-up, contenders interleaved\n",
-                o.points, std::min(o.points, o.slow_points), o.sigma, o.reps);
+    std::printf("software:  optri %d.%d.%d (OPTRI_MAX_VIEWS %d), OpenCV %s (cv::setNumThreads(1)), "
+                "%s, build type %s\n",
+                OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR, OPTRI_VERSION_PATCH, OPTRI_MAX_VIEWS,
+                CV_VERSION, "gcc " __VERSION__,
+                *OPTRI_BENCH_BUILD_TYPE ? OPTRI_BENCH_BUILD_TYPE : "(none)");
+    std::printf("input:     %zu points (PAPER and NORMAL solvers: the first %zu; N views: %zu), "
+                "sigma = %g px, %d repetitions after 1 warm-up, contenders interleaved\n",
+                o.points, std::min(o.points, o.slow_points), o.nview_points, o.sigma, o.reps);
     const std::string bt = OPTRI_BENCH_BUILD_TYPE;
     if (bt.empty() || bt == "Debug") {
         std::printf("WARNING:   the libraries were built without optimisation (build type '%s');"
@@ -174,8 +193,13 @@ int main(int argc, char **argv)
     const auto t0 = std::chrono::steady_clock::now();
     int failed = 0;
     try {
-        failed = optri_bench::run_synthetic(o);
-        if (!o.house_dir.empty()) {
+        if (o.only.empty() || o.only == "synthetic") {
+            failed += optri_bench::run_synthetic(o);
+        }
+        if (o.only.empty() || o.only == "nview") {
+            failed += optri_bench::run_nview(o);
+        }
+        if ((o.only.empty() || o.only == "house") && !o.house_dir.empty()) {
             optri_bench::run_house(o);
         }
     } catch (const std::exception &e) {

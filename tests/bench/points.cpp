@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
+#include <string>
 
 #include "random.h"
 
@@ -43,6 +45,20 @@ ViewSet make_view_set(const std::vector<Mat34> &P,
     return s;
 }
 
+optri_rig_t make_rig(const ViewSet &s)
+{
+    double P[OPTRI_MAX_VIEWS][3][4];
+    for (int k = 0; k < s.views(); k++) {
+        optri_test::to_array(s.P[k], P[k]);
+    }
+    optri_rig_t rig;
+    const optri_status_t st = optri_rig_init(&rig, s.views(), P, OPTRI_DEFAULT_F0);
+    if (st != OPTRI_OK) {
+        throw std::runtime_error(std::string("optri_rig_init: ") + optri_status_str(st));
+    }
+    return rig;
+}
+
 ViewSet select_views(const ViewSet &s, int first, int count)
 {
     std::vector<Mat34> P(s.P.begin() + first, s.P.begin() + first + count);
@@ -68,12 +84,18 @@ optri_test::Intrinsics bench_intrinsics()
     return in;
 }
 
-ViewSet noisy_view_set(const std::vector<Mat34> &P, size_t n, double sigma, std::uint64_t seed)
+/* n points drawn by point (default: the unit cube), seen by P with
+ * N(0, sigma^2) noise. */
+ViewSet noisy_view_set(
+    const std::vector<Mat34> &P, size_t n, double sigma, std::uint64_t seed,
+    const std::function<Eigen::Vector3d(optri_test::Rng &)> &point = [](optri_test::Rng &r) {
+        return r.in_cube(1.0);
+    })
 {
     optri_test::Rng rng(seed);
     std::vector<std::vector<Eigen::Vector2d>> obs(n);
     for (size_t i = 0; i < n; i++) {
-        const Eigen::Vector3d X = rng.in_cube(1.0);
+        const Eigen::Vector3d X = point(rng);
         for (const Mat34 &Pk : P) {
             const Eigen::Vector2d p = optri_test::project(Pk, X);
             obs[i].push_back(p + sigma * Eigen::Vector2d(rng.normal(), rng.normal()));
@@ -93,6 +115,39 @@ ViewSet general_position_points(size_t n, double sigma, std::uint64_t seed)
         optri_test::look_at_camera(in, {1.9, -1.3, -5.8}, {-0.05, 0.10, 0.1}, up),
         optri_test::look_at_camera(in, {0.5, 1.8, -6.2}, {0.0, -0.10, -0.1}, up)};
     return noisy_view_set(P, n, sigma, seed);
+}
+
+ViewSet ring_points(int v, size_t n, double sigma, std::uint64_t seed)
+{
+    const optri_test::Intrinsics in = bench_intrinsics();
+    const Eigen::Vector3d up(0.0, -1.0, 0.0);
+    std::vector<Mat34> P;
+    for (int k = 0; k < v; k++) {
+        const double a = 1.1 * std::sin(2.4 * k + 0.6), e = 0.35 * std::cos(3.1 * k);
+        const double d = 5.5 + 0.5 * (1.0 + std::sin(1.7 * k));
+        const Eigen::Vector3d C(d * std::sin(a) * std::cos(e), d * std::sin(e),
+                                -d * std::cos(a) * std::cos(e));
+        const Eigen::Vector3d target(0.1 * std::sin(k), 0.1 * std::cos(2.0 * k), 0.0);
+        P.push_back(optri_test::look_at_camera(in, C, target, up));
+    }
+    return noisy_view_set(P, n, sigma, seed);
+}
+
+ViewSet forward_points(int v, size_t n, double sigma, std::uint64_t seed)
+{
+    const optri_test::Intrinsics in = bench_intrinsics();
+    const Eigen::Vector3d up(0.0, -1.0, 0.0), w(0.0, 0.0, 1.0);
+    std::vector<Mat34> P;
+    for (int k = 0; k < v; k++) {
+        const Eigen::Vector3d C = -0.5 * k * w;
+        const Eigen::Vector3d tilt(0.2 * std::sin(1.3 * k), 0.2 * std::cos(2.1 * k), 0.0);
+        P.push_back(optri_test::look_at_camera(in, C, C + 10.0 * w + tilt, up));
+    }
+    return noisy_view_set(P, n, sigma, seed, [](optri_test::Rng &r) {
+        const double z = r.uniform(5.0, 15.0), a = r.uniform(0.0, 1.0) * M_PI / 180.0,
+                     phi = r.uniform(0.0, 2.0 * M_PI);
+        return Eigen::Vector3d(z * std::tan(a) * std::cos(phi), z * std::tan(a) * std::sin(phi), z);
+    });
 }
 
 ViewSet rectified_pair_points(size_t n, double sigma, std::uint64_t seed)

@@ -48,9 +48,29 @@ ViewSet select_views(const ViewSet &s, int first, int count);
  */
 ViewSet general_position_points(size_t n, double sigma, std::uint64_t seed);
 
+/*
+ * v cameras (2 .. 16) around the same unit cube of points, f = 800 px,
+ * centres 5.5 .. 6.5 units away on a spiral over +-63 degrees of azimuth and
+ * +-20 of elevation, so that the first two are already a good pair and each
+ * later one adds a new direction; each looks at a point near the cube's
+ * centre.  n points, N(0, sigma^2) noise.
+ */
+ViewSet ring_points(int v, size_t n, double sigma, std::uint64_t seed);
+
+/*
+ * Forward motion, the hard family of issue 9: v cameras (2 .. 16) 0.5 apart
+ * on one line, each looking along it (within 1.3 degrees), points 5 .. 15
+ * ahead within 1 degree of the line; n points, N(0, sigma^2) noise.
+ */
+ViewSet forward_points(int v, size_t n, double sigma, std::uint64_t seed);
+
 /* A rectified pair: equal K and R, centres displaced along the image x axis
  * (epipolar lines are image rows), same cube and noise. */
 ViewSet rectified_pair_points(size_t n, double sigma, std::uint64_t seed);
+
+/* The rig of the set's cameras (f0 = OPTRI_DEFAULT_F0); throws
+ * std::runtime_error naming the status if optri_rig_init refuses it. */
+optri_rig_t make_rig(const ViewSet &s);
 
 /* F of views 0 and 1 in OpenCV's convention, x1^T F x0 = 0 (pixels). */
 cv::Mat opencv_fundamental(const ViewSet &s);

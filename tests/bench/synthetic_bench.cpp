@@ -34,20 +34,6 @@ const char kDropIn[] = "optri OpenCV drop-in: optri::triangulatePoints (optimal)
 const char kOpenCV[] = "OpenCV " CV_VERSION ", general-position pair (views 0, 1)";
 const char kRectified[] = "Rectified pair (other points, same count and noise)";
 
-optri_rig_t make_rig(const ViewSet &s)
-{
-    double P[OPTRI_MAX_VIEWS][3][4];
-    for (int k = 0; k < s.views(); k++) {
-        optri_test::to_array(s.P[k], P[k]);
-    }
-    optri_rig_t rig;
-    const optri_status_t st = optri_rig_init(&rig, s.views(), P, OPTRI_DEFAULT_F0);
-    if (st != OPTRI_OK) {
-        throw std::runtime_error(std::string("optri_rig_init: ") + optri_status_str(st));
-    }
-    return rig;
-}
-
 optri_options_t core_options(optri_method_t method, optri_solver_t solver, int threads)
 {
     optri_options_t o = optri_options_default();
