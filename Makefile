@@ -8,7 +8,8 @@
 #   make test       build, ctest, pytest (once bindings/python exists), optrid's
 #                   fuzz target (make fuzz), then the whole ctest suite again
 #                   under ASan+UBSan in build-san/
-#   make bench      build and run the benchmarks (optri_bench, then optrid_bench)
+#   make bench      build and run the benchmarks (optri_bench, optrid_bench, then
+#                   gtsam_bench.py: optri against GTSAM, which it installs in the venv)
 #   make format     clang-format the C/C++ sources (if clang-format is installed)
 #   make clean      remove the build directories
 #
@@ -21,7 +22,8 @@
 #   JOBS        parallel compile jobs (default: 2, the machine's core count)
 #   PYTHON      interpreter that makes the venv (default: python3)
 #   BENCH_ARGS  arguments of optri_bench, e.g. BENCH_ARGS=--quick;
-#               OPTRID_BENCH_ARGS those of optrid_bench (e.g. --quick)
+#               OPTRID_BENCH_ARGS those of optrid_bench (e.g. --quick),
+#               GTSAM_BENCH_ARGS those of tests/bench/gtsam_bench.py (--points N)
 #   NO_DEPS=1   skip the package check (for machines that are not Debian)
 
 HOUSE_DIR  ?= tests/data/oxford-house
@@ -125,7 +127,7 @@ demo: build
 	sh service/demo/house_demo.sh $(BUILD_DIR)/service/optri $(HOUSE_DIR)
 	sh service/demo/daemon_demo.sh $(BUILD_DIR) $(HOUSE_DIR) $(BUILD_DIR)/demo
 
-bench: build
+bench: build $(VENV)/.bench-installed
 	@if [ -x $(BUILD_DIR)/tests/bench/optri_bench ]; then \
 	    echo "$(BUILD_DIR)/tests/bench/optri_bench $(BENCH_ARGS)"; \
 	    OPTRI_HOUSE_DIR=$(HOUSE_ABS) $(BUILD_DIR)/tests/bench/optri_bench $(BENCH_ARGS); \
@@ -134,6 +136,12 @@ bench: build
 	    exit 1; \
 	fi
 	sh tests/bench/optrid_bench.sh $(BUILD_DIR) $(OPTRID_BENCH_ARGS)
+	$(VENV)/bin/python tests/bench/gtsam_bench.py $(GTSAM_BENCH_ARGS)
+
+# GTSAM for the N-view comparison, in the test venv, only for `make bench`.
+$(VENV)/.bench-installed: $(VENV)/.installed tests/bench/requirements.txt
+	$(VENV)/bin/python -m pip install --progress-bar off -r tests/bench/requirements.txt
+	touch $@
 
 # ---- tests --------------------------------------------------------------
 # Order: the plain suite first (fastest feedback), then Python, then the same

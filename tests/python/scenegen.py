@@ -114,25 +114,39 @@ def dlt(Ps, xs) -> np.ndarray:
 
 def levenberg_marquardt(Ps, xs, X0, iterations=50) -> np.ndarray:
     """Minimise the reprojection error over X for every point at once,
-    started at X0 (N, 3): an independent minimiser to check optimality."""
+    started at X0 (N, 3): an independent minimiser to check optimality.
+    A start on a principal plane (no finite error) keeps its place, and a
+    rank-deficient step goes through the pseudo-inverse."""
     X = X0.copy()
     lam = np.full(len(X), 1e-3)
-    E = reprojection_error(Ps, xs, X)
-    for _ in range(iterations):
-        H = np.zeros((len(X), 3, 3))
-        g = np.zeros((len(X), 3))
-        for P, x in zip(Ps, xs):
-            p = X @ P[:, :3].T + P[:, 3]
-            u = p[:, :2] / p[:, 2:3]
-            J = (P[None, :2, :3] - u[:, :, None] * P[None, 2:3, :3]) / p[:, 2:3, None]
-            r = x - u
-            H += np.einsum("nri,nrj->nij", J, J)
-            g += np.einsum("nri,nr->ni", J, r)
-        Hd = H + lam[:, None, None] * np.einsum("nii->ni", H)[:, :, None] * np.eye(3)
-        step = np.linalg.solve(Hd, g[:, :, None])[:, :, 0]
-        Xn = X + step
-        En = reprojection_error(Ps, xs, Xn)
-        better = En < E
-        X[better], E[better] = Xn[better], En[better]
-        lam = np.where(better, lam * 0.3, lam * 10.0)
+    with np.errstate(all="ignore"):
+        E = _finite_error(Ps, xs, X)
+        for _ in range(iterations):
+            H = np.zeros((len(X), 3, 3))
+            g = np.zeros((len(X), 3))
+            for P, x in zip(Ps, xs):
+                p = X @ P[:, :3].T + P[:, 3]
+                u = p[:, :2] / p[:, 2:3]
+                J = (P[None, :2, :3] - u[:, :, None] * P[None, 2:3, :3]) / p[:, 2:3, None]
+                r = x - u
+                H += np.einsum("nri,nrj->nij", J, J)
+                g += np.einsum("nri,nr->ni", J, r)
+            bad = ~(np.isfinite(H).all(axis=(1, 2)) & np.isfinite(g).all(axis=1))
+            H[bad], g[bad] = np.eye(3), 0.0
+            Hd = H + lam[:, None, None] * np.einsum("nii->ni", H)[:, :, None] * np.eye(3)
+            try:
+                step = np.linalg.solve(Hd, g[:, :, None])[:, :, 0]
+            except np.linalg.LinAlgError:
+                step = np.einsum("nij,nj->ni", np.linalg.pinv(Hd), g)
+            Xn = X + step
+            En = _finite_error(Ps, xs, Xn)
+            better = En < E
+            X[better], E[better] = Xn[better], En[better]
+            lam = np.where(better, lam * 0.3, lam * 10.0)
     return X
+
+
+def _finite_error(Ps, xs, X) -> np.ndarray:
+    """reprojection_error with inf where it is not finite."""
+    E = reprojection_error(Ps, xs, X)
+    return np.where(np.isfinite(E), E, np.inf)
