@@ -2,12 +2,16 @@
  * house_bench.cpp -- the Oxford VGG Model House: real corners (with real
  * noise and a few outliers) and real cameras.  Times optri's drop-in against
  * cv::triangulatePoints on the tracks seen in views 0, 1 (two views) and
- * 0, 1, 2 (three views), and prints the reprojection error each reaches.
+ * 0, 1, 2 (three views), and prints the reprojection error each reaches;
+ * then every track with every view it was seen in (3 to 10), on one rig of
+ * the ten cameras with a visibility mask: optri's lean batch, optimal and
+ * linear, and their distance to the reference points of 3D/house.p3d.
  *
  * A track set is a few hundred points, so one timed run calls each function
  * on the whole set again and again until it has seen Options::house_points
  * points: a call on a real-sized input, per-call overhead included.
  */
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -33,6 +37,50 @@ namespace
 
 const char kHouse2[] = "Model House, views 0, 1";
 const char kHouse3[] = "Model House, views 0, 1, 2";
+const char kHouseAll[] = "Model House, every observed view of each track (3 to 10), ten-view rig, "
+                         "lean batch with a mask";
+
+/* Every track with every view it has: the ten cameras, NaN pairs where a
+ * track is not seen, and the mask of each track's views. */
+ViewSet house_all_views(const optri_test::House &h, std::vector<uint32_t> &mask)
+{
+    std::vector<std::vector<Eigen::Vector2d>> obs(h.tracks.size());
+    mask.assign(h.tracks.size(), 0u);
+    for (size_t t = 0; t < h.tracks.size(); t++) {
+        for (size_t v = 0; v < h.P.size(); v++) {
+            const bool seen = h.tracks[t][v] >= 0;
+            obs[t].push_back(seen ? h.observation(t, static_cast<int>(v))
+                                  : Eigen::Vector2d(NAN, NAN));
+            mask[t] |= seen ? 1u << v : 0u;
+        }
+    }
+    return make_view_set(h.P, obs);
+}
+
+/* Mean err_px2 and RMS distance to house.p3d over the OPTRI_OK tracks. */
+struct HouseAccuracy {
+    size_t ok = 0;
+    double err = 0.0, rms = 0.0;
+};
+
+HouseAccuracy house_accuracy(const optri_test::House &h, const LeanOut &r)
+{
+    const std::vector<double> &X = r.X, &E = r.E;
+    const std::vector<optri_status_t> &status = r.status;
+    HouseAccuracy a;
+    for (size_t t = 0; t < h.tracks.size(); t++) {
+        if (status[t] != OPTRI_OK) {
+            continue;
+        }
+        ++a.ok;
+        a.err += E[t];
+        a.rms +=
+            (Eigen::Vector3d(X[3 * t], X[3 * t + 1], X[3 * t + 2]) - h.points[t]).squaredNorm();
+    }
+    a.err /= static_cast<double>(a.ok);
+    a.rms = std::sqrt(a.rms / static_cast<double>(a.ok));
+    return a;
+}
 
 /* The tracks observed in every one of `views`, as a ViewSet of those views. */
 ViewSet house_tracks(const optri_test::House &h, const std::vector<int> &views)
@@ -122,10 +170,39 @@ bool run_house(const Options &o)
         }
     });
 
+    // Every observed view: needs a rig of all ten cameras.
+    std::vector<uint32_t> mask;
+    const ViewSet ha = house_all_views(h, mask);
+    const bool all_views = ha.views() <= OPTRI_MAX_VIEWS;
+    const size_t ka = calls_for(o.house_points, ha.n);
+    std::vector<LeanOut> la(2, LeanOut(ha.n));
+    optri_rig_t rig_all;
+    if (all_views) {
+        rig_all = make_rig(ha);
+        for (int m = 0; m < 2; m++) {
+            const optri_points_out_t out = la[m].out();
+            optri_options_t opt = optri_options_default();
+            opt.method = m == 0 ? OPTRI_METHOD_OPTIMAL : OPTRI_METHOD_LINEAR;
+            const optri_rig_t *r = &rig_all;
+            const uint32_t *mk = mask.data();
+            add(kHouseAll, m == 0 ? "hao" : "hal",
+                m == 0 ? "optri_rig_triangulate_points, optimal"
+                       : "optri_rig_triangulate_points, linear",
+                ka * ha.n, [r, opt, &ha, mk, out, ka](Laps &) {
+                    for (size_t i = 0; i < ka; i++) {
+                        optri_rig_triangulate_points(r, &opt, ha.n, ha.batch(), mk, &out);
+                    }
+                });
+        }
+    }
+
     std::fflush(stdout);
     const std::vector<Row> rows = run_interleaved(cs, o.reps);
     print_table(rows, kHouse2, "h2cv", "cv::triangulatePoints");
     print_table(rows, kHouse3, "h3cv", "cv::triangulatePoints");
+    if (all_views) {
+        print_table(rows, kHouseAll, "h2cv", "cv::triangulatePoints (views 0, 1)");
+    }
     std::printf(
         "\nModel House ratios (real-sized calls; the targets apply to the synthetic run):\n");
     std::printf("  %-80s %7.3f\n", "2 views: optri::triangulatePoints / cv::triangulatePoints",
@@ -152,6 +229,25 @@ bool run_house(const Options &o)
     std::printf("| cv::triangulatePoints (views 0, 1), error in views 0, 1 only | 0, 1 | %zu | "
                 "%.4f |\n",
                 h3.n, mean_err_px2(h3_01, c3));
+    if (all_views) {
+        const HouseAccuracy ao = house_accuracy(h, la[0]);
+        const HouseAccuracy al = house_accuracy(h, la[1]);
+        size_t not_above = 0;
+        for (size_t t = 0; t < ha.n; t++) {
+            not_above += la[0].status[t] == OPTRI_OK && la[1].status[t] == OPTRI_OK &&
+                         la[0].E[t] <= la[1].E[t];
+        }
+        std::printf("\nModel House, every observed view (3 to 10) of each of %zu tracks:\n\n"
+                    "| estimate | tracks OPTRI_OK | mean err_px2 | RMS distance to house.p3d |\n"
+                    "|---|---:|---:|---:|\n"
+                    "| optimal | %zu | %.4f | %.5f |\n| linear | %zu | %.4f | %.5f |\n\n"
+                    "optimal err_px2 <= linear on %zu of %zu tracks; optimal / linear time %.3f\n",
+                    ha.n, ao.ok, ao.err, ao.rms, al.ok, al.err, al.rms, not_above, ha.n,
+                    row(rows, "hao").median / row(rows, "hal").median);
+    } else {
+        std::printf("\nModel House, every observed view: skipped (10 views > OPTRI_MAX_VIEWS %d)\n",
+                    OPTRI_MAX_VIEWS);
+    }
     return true;
 }
 

@@ -36,23 +36,6 @@ namespace
 const char kNView[] = "optri core, lean batch (optri_rig_triangulate_points), one thread";
 const char kRef[] = "OpenCV " CV_VERSION ", views 0, 1 of the same points";
 
-/* Caller-owned outputs of one lean contender: X, E, status, iterations. */
-struct Lean {
-    std::vector<double> X, E;
-    std::vector<optri_status_t> status;
-    std::vector<int> iterations;
-    explicit Lean(size_t n) : X(3 * n), E(n), status(n), iterations(n) {}
-    optri_points_out_t out()
-    {
-        optri_points_out_t o = {};
-        o.X_world = reinterpret_cast<double(*)[3]>(X.data());
-        o.err_px2 = E.data();
-        o.status = status.data();
-        o.iterations = iterations.data();
-        return o;
-    }
-};
-
 } // namespace
 
 int run_nview(const Options &o)
@@ -94,7 +77,7 @@ int run_nview(const Options &o)
     }
 
     std::vector<Contender> cs;
-    std::vector<Lean> outs;
+    std::vector<LeanOut> outs;
     outs.reserve(3 * views.size() + 6);
     for (size_t s = 0; s < views.size(); s++) {
         const int v = views[s];
@@ -222,7 +205,7 @@ int run_nview(const Options &o)
     }
     for (const Case &c : cases) {
         const size_t m = c.set->n;
-        Lean a(m), b(m);
+        LeanOut a(m), b(m);
         optri_options_t opt = optri_options_default();
         const optri_points_out_t oa = a.out(), ob = b.out();
         optri_rig_triangulate_points(c.rig, &opt, m, c.set->batch(), c.mask, &oa);

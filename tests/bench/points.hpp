@@ -68,6 +68,24 @@ ViewSet forward_points(int v, size_t n, double sigma, std::uint64_t seed);
  * (epipolar lines are image rows), same cube and noise. */
 ViewSet rectified_pair_points(size_t n, double sigma, std::uint64_t seed);
 
+/* Caller-owned outputs of the lean batch (optri_rig_triangulate_points):
+ * X, E, status and iterations of n points. */
+struct LeanOut {
+    std::vector<double> X, E;
+    std::vector<optri_status_t> status;
+    std::vector<int> iterations;
+    explicit LeanOut(size_t n) : X(3 * n), E(n), status(n), iterations(n) {}
+    optri_points_out_t out()
+    {
+        optri_points_out_t o = {};
+        o.X_world = reinterpret_cast<double(*)[3]>(X.data());
+        o.err_px2 = E.data();
+        o.status = status.data();
+        o.iterations = iterations.data();
+        return o;
+    }
+};
+
 /* The rig of the set's cameras (f0 = OPTRI_DEFAULT_F0); throws
  * std::runtime_error naming the status if optri_rig_init refuses it. */
 optri_rig_t make_rig(const ViewSet &s);
