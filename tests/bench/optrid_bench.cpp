@@ -25,6 +25,13 @@
  *   The same ratio in CPU time (optrid's process; this process for the
  *   batch call) is printed too: waiting for a core does not move it.
  *
+ * With --distorted, also: optrid's undistortion of one message's keypoints
+ * (Newton on OpenCV's lens model, one thread) against cv::undistortPoints
+ * run to the same forward error (TermCriteria(COUNT | EPS, 1000, 1e-8)),
+ * the way a user would get converged points from OpenCV; medians of 15
+ * interleaved rounds, over the pool's keypoints and over a grid of the whole
+ * image (its corners are where the fixed point needs the most iterations).
+ *
  * Targets (issue 8): capacity ratio >= 0.8; p50 latency <= 1.5 x the batch
  * time of one message.  Both machines and runs are noisy: the numbers are
  * medians, and the load average is printed.
@@ -49,6 +56,7 @@
 #include <unistd.h>
 
 #include <lcm/lcm.h>
+#include <opencv2/calib3d.hpp>
 
 #include "calibration.hpp"
 #include "handler.hpp"
@@ -56,6 +64,7 @@
 #include "machine.hpp"
 #include "optri/optri.h"
 #include "optri_keypoint_triplets_t.h"
+#include "undistort.hpp"
 #include "wire.hpp"
 
 namespace
@@ -107,6 +116,7 @@ struct Scene {
     std::string yaml;
     std::vector<std::vector<double>> x;     /* per message: points * 6, pixels */
     std::vector<std::vector<uint8_t>> body; /* per message: encoded, seq patched later */
+    std::vector<std::vector<double>> raw;   /* with a lens: the keypoints sent, points * 6 */
 };
 
 void look_at(const double C[3], double R[3][3])
@@ -238,6 +248,8 @@ Scene make_scene(int points, int pool, bool distorted)
         optri_keypoint_triplets_t_encode(b.data(), 0, (int)b.size(), &msg);
         s.x.push_back(std::move(x));
         s.body.push_back(std::move(b));
+        if (distorted)
+            s.raw.emplace_back(flat.begin(), flat.end());
     }
     return s;
 }
@@ -378,6 +390,53 @@ double raw_batch(const Scene &s, const optri_rig_t &rig, int threads, int m,
 
 } // namespace
 
+/* ---- undistortion, optrid against OpenCV (--distorted) --------------- */
+
+struct UndistortTimes {
+    double optrid_ns = 0, opencv_ns = 0, ratio = 0; /* per keypoint; medians */
+};
+
+/* sets: lists of raw keypoints (x, y interleaved), each timed as one call. */
+UndistortTimes undistort_bench(const std::vector<std::vector<double>> &sets)
+{
+    optrid::Camera cam;
+    cam.has_K = true;
+    const double K[3][3] = {{800, 0, 500}, {0, 800, 400}, {0, 0, 1}};
+    std::memcpy(cam.K, K, sizeof K);
+    cam.D.assign(kLens, kLens + 5);
+    const cv::Matx33d Kcv(&K[0][0]);
+    const cv::Mat D(1, 5, CV_64F, const_cast<double *>(kLens));
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 1000, 1e-8);
+    std::vector<double> t_optrid, t_opencv, ratio;
+    std::vector<double> pts;
+    std::vector<uint8_t> failed;
+    std::vector<cv::Point2d> in, out;
+    for (int r = 0; r < 15; ++r) {
+        double a = 0, b = 0;
+        size_t n = 0;
+        for (const std::vector<double> &raw : sets) {
+            const size_t kp = raw.size() / 2;
+            pts = raw;
+            failed.assign(kp, 0);
+            auto t0 = Clock::now();
+            optrid::undistort_in_place(cam, reinterpret_cast<double(*)[2]>(pts.data()), kp, 1,
+                                       failed.data());
+            a += seconds_since(t0);
+            in.resize(kp);
+            for (size_t i = 0; i < kp; ++i)
+                in[i] = cv::Point2d(raw[2 * i], raw[2 * i + 1]);
+            t0 = Clock::now();
+            cv::undistortPoints(in, out, Kcv, D, cv::noArray(), Kcv, criteria);
+            b += seconds_since(t0);
+            n += kp;
+        }
+        t_optrid.push_back(a / (double)n * 1e9);
+        t_opencv.push_back(b / (double)n * 1e9);
+        ratio.push_back(b / a);
+    }
+    return {median(t_optrid), median(t_opencv), median(ratio)};
+}
+
 int main(int argc, char **argv)
 {
     Args a;
@@ -458,6 +517,21 @@ int main(int argc, char **argv)
                 optri_bench::load_average().c_str());
 
     Scene scene = make_scene(a.points, 16, a.distorted);
+    UndistortTimes und, und_image;
+    if (a.distorted) {
+        und = undistort_bench(scene.raw);
+        /* Every 4th pixel of the 1000 x 800 image, corners included, in
+         * messages' worth of keypoints. */
+        std::vector<std::vector<double>> grid(1);
+        for (int y = 0; y <= 800; y += 4)
+            for (int x = 0; x <= 1000; x += 4) {
+                if (grid.back().size() == (size_t)a.points * 6)
+                    grid.emplace_back();
+                grid.back().push_back(x);
+                grid.back().push_back(y);
+            }
+        und_image = undistort_bench(grid);
+    }
     optri_rig_t rig;
     optri_rig_init(&rig, 3, (const double(*)[3][4])scene.P, OPTRI_DEFAULT_F0);
 
@@ -661,6 +735,13 @@ int main(int argc, char **argv)
     if (!memq)
         std::printf("| CPU per message: raw batch / optrid (median of rounds) | %.2f |\n",
                     median(ratio_cpu));
+    if (a.distorted)
+        std::printf("| undistortion to 1e-8 px, one thread: optrid / cv::undistortPoints, per "
+                    "keypoint (median of 15) | %.0f / %.0f ns (OpenCV %.2f x) |\n",
+                    und.optrid_ns, und.opencv_ns, und.ratio);
+    if (a.distorted)
+        std::printf("| the same, every 4th pixel of the image | %.0f / %.0f ns (OpenCV %.2f x) |\n",
+                    und_image.optrid_ns, und_image.opencv_ns, und_image.ratio);
     std::printf("\n| target (issue 8) | this run | |\n|---|---:|---|\n");
     const double r_med = median(ratio);
     const double lat_ratio = percentile(e2e, 0.5) / batch_one;

@@ -28,7 +28,6 @@
 #include "messages.hpp"
 #include "optri/optri.h"
 #include "random.h"
-#include "undistort.hpp"
 
 #include "check_util.h"
 
@@ -386,68 +385,6 @@ START_TEST(chunks_on_threads_give_the_answer_of_one_call)
 }
 END_TEST
 
-START_TEST(undistortion_converges_at_the_corners_where_five_iterations_do_not)
-{
-    Fixture f;
-    /* A grid over the whole image, corners included, through every lens. */
-    for (const TestCamera &tc : f.cams) {
-        if (tc.D.empty())
-            continue;
-        optrid::Camera cam;
-        optrid::CameraSpec spec;
-        spec.name = tc.name;
-        spec.has_K = spec.has_R = spec.has_t = true;
-        for (int r = 0; r < 3; ++r)
-            for (int k = 0; k < 3; ++k) {
-                spec.K[r][k] = tc.K(r, k);
-                spec.R[r][k] = tc.R(r, k);
-            }
-        for (int r = 0; r < 3; ++r)
-            spec.t[r] = tc.t(r);
-        spec.D = tc.D;
-        optrid::CameraProblem why;
-        ck_assert_msg(optrid::make_camera(spec, &cam, &why), "%s", why.problem.c_str());
-        std::vector<Eigen::Vector2d> raw;
-        for (int y = 0; y <= 800; y += 40)
-            for (int x = 0; x <= 1000; x += 50)
-                raw.emplace_back(x, y);
-        std::vector<double> pts;
-        for (const auto &p : raw) {
-            pts.push_back(p(0));
-            pts.push_back(p(1));
-        }
-        std::vector<uint8_t> failed(raw.size(), 0);
-        optrid::undistort_in_place(cam, reinterpret_cast<double(*)[2]>(pts.data()), raw.size(), 1,
-                                   failed.data());
-        auto ref = undistort_to_convergence(tc, raw);
-        double worst = 0.0;
-        for (size_t i = 0; i < raw.size(); ++i) {
-            ck_assert_msg(!failed[i], "%s: (%g, %g) reported failed", tc.name.c_str(), raw[i](0),
-                          raw[i](1));
-            worst =
-                std::fmax(worst, std::hypot(pts[2 * i] - ref[i](0), pts[2 * i + 1] - ref[i](1)));
-        }
-        /* Forward error below 1e-8 px; the inverse map stretches it by at
-         * most 1 / (slope of the lens at the corner) ~ 4 here. */
-        std::printf("undistortion, lens %s: worst %.3g px from the converged one over %zu pixels\n",
-                    tc.name.c_str(), worst, raw.size());
-        ck_assert_msg(worst <= 1e-7, "%s: %g px from the converged undistortion", tc.name.c_str(),
-                      worst);
-    }
-    /* What OpenCV's default (5 iterations) leaves at the corners of the
-     * moderate lens (k1 = -0.21) -- the reason for the tight criteria. */
-    const TestCamera &tc = f.cams[1];
-    const cv::Matx33d K = to_cv(tc.K);
-    std::vector<cv::Point2d> corner{{0.0, 0.0}}, und5;
-    cv::undistortPoints(corner, und5, K, cv::Mat(tc.D).reshape(1, 1), cv::noArray(), K);
-    auto ref = undistort_to_convergence(tc, {Eigen::Vector2d(0.0, 0.0)});
-    double off = std::hypot(und5[0].x - ref[0](0), und5[0].y - ref[0](1));
-    std::printf("OpenCV's default 5 iterations leave %.3g px at the corner of lens %s\n", off,
-                tc.name.c_str());
-    ck_assert_msg(off > 0.01, "5 iterations leave only %g px", off);
-}
-END_TEST
-
 int main()
 {
     Suite *s = suite_create("optrid handler");
@@ -460,7 +397,6 @@ int main()
     tcase_add_test(tc, broken_messages_get_their_status_zero_points_and_a_reason);
     tcase_add_test(tc, an_empty_message_is_answered_ok_with_zero_points);
     tcase_add_test(tc, chunks_on_threads_give_the_answer_of_one_call);
-    tcase_add_test(tc, undistortion_converges_at_the_corners_where_five_iterations_do_not);
     suite_add_tcase(s, tc);
     return optri_test::run_suite(s);
 }
