@@ -1,13 +1,15 @@
 # Shared test helpers: a portable seeded generator, cameras K[R|t], the
 # paper's two scenes and random rigs, the Oxford Model House loader and the
-# independent multi-start Levenberg-Marquardt oracle.  None of the oracle
+# independent oracles (the multi-start Levenberg-Marquardt minimiser, and
+# the two-view epipolar-pencil search).  None of the oracle
 # code calls optri: it is what the library is checked against.
 add_library(optri_test_support STATIC
   random.cpp
   camera.cpp
   scenes.cpp
   house.cpp
-  lm_oracle.cpp)
+  lm_oracle.cpp
+  pencil_oracle.cpp)
 target_include_directories(optri_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The paper's scenes: one definition, in the Python package's experiments.
 target_compile_definitions(optri_test_support PRIVATE

@@ -42,6 +42,28 @@ Mat34 look_at_camera(const Intrinsics &in, const Eigen::Vector3d &centre,
     return camera_matrix(intrinsic_matrix(in), look_at_rotation(centre, target, up), centre);
 }
 
+Mat34 affine_look_at_camera(const Intrinsics &in, const Eigen::Vector3d &centre,
+                            const Eigen::Vector3d &target, const Eigen::Vector3d &up)
+{
+    const Eigen::Matrix3d R = look_at_rotation(centre, target, up);
+    Mat34 A = Mat34::Zero();
+    A.block<2, 3>(0, 0) = R.topRows<2>();
+    A.block<2, 1>(0, 3) = -R.topRows<2>() * centre;
+    A(2, 3) = (target - centre).norm();
+    return intrinsic_matrix(in) * A;
+}
+
+bool is_affine(const Mat34 &P)
+{
+    return P.block<1, 3>(2, 0).isZero(0.0);
+}
+
+Eigen::Vector4d camera_centre_h(const Mat34 &P)
+{
+    Eigen::JacobiSVD<Eigen::Matrix<double, 3, 4>> svd(P, Eigen::ComputeFullV);
+    return svd.matrixV().col(3);
+}
+
 Eigen::Vector2d project(const Mat34 &P, const Eigen::Vector3d &X)
 {
     Eigen::Vector3d y = P.leftCols<3>() * X + P.col(3);

@@ -44,14 +44,29 @@ Mat34 camera_matrix(const Eigen::Matrix3d &K, const Eigen::Matrix3d &R,
 Mat34 look_at_camera(const Intrinsics &in, const Eigen::Vector3d &centre,
                      const Eigen::Vector3d &target, const Eigen::Vector3d &up);
 
+/* The affine (weak-perspective) counterpart of look_at_camera:
+ * K [r1 -r1.C; r2 -r2.C; 0 0 0 d] with d = |target - centre|, so that points
+ * near the target image where the perspective camera puts them.  Its last
+ * row is 0 0 0 d: it has no finite centre and no depth sign. */
+Mat34 affine_look_at_camera(const Intrinsics &in, const Eigen::Vector3d &centre,
+                            const Eigen::Vector3d &target, const Eigen::Vector3d &up);
+
+/* An affine camera: the left 3x3 block's last row is zero. */
+bool is_affine(const Mat34 &P);
+
+/* The homogeneous centre: the unit null vector of P (w = 0 for an affine
+ * camera), by Eigen's SVD. */
+Eigen::Vector4d camera_centre_h(const Mat34 &P);
+
 /* Pixel projection of a finite point / of a homogeneous point. */
 Eigen::Vector2d project(const Mat34 &P, const Eigen::Vector3d &X);
 Eigen::Vector2d project_h(const Mat34 &P, const Eigen::Vector4d &Xh);
 
-/* Centre of a finite camera: -M^{-1} p4. */
+/* Centre of a finite (not affine) camera: -M^{-1} p4. */
 Eigen::Vector3d camera_centre(const Mat34 &P);
 
-/* sign(det M) * (P^3 . (X, 1)): positive in front of the camera. */
+/* sign(det M) * (P^3 . (X, 1)): positive in front of the camera.  An affine
+ * camera has no depth sign (det M = 0); for it this is P^3 . (X, 1). */
 double depth(const Mat34 &P, const Eigen::Vector3d &X);
 
 /* Sum over views of ||x_k - pi(P_k X)||^2, pixels^2. */

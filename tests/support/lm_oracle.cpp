@@ -114,18 +114,28 @@ double lm_local(const std::vector<Mat34> &P, const Points2 &x, Eigen::Vector4d &
 OracleResult lm_oracle(const std::vector<Mat34> &P_world, const Points2 &x)
 {
     const size_t n = P_world.size();
-    // Work in a frame centred on the camera centres and scaled by their
-    // spread, so that the chart switch and the start depths are scale-free.
+    // Work in a frame centred on the finite camera centres and scaled by
+    // their spread, so that the chart switch and the start depths are
+    // scale-free.  Affine cameras have their centre at infinity; with fewer
+    // than two finite centres the DLT point anchors the frame.
+    const Eigen::Vector4d dlt_world = triangulate_dlt(P_world, x);
     std::vector<Eigen::Vector3d> C;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    for (const Mat34 &Pk : P_world) {
-        C.push_back(camera_centre(Pk));
-        centroid += C.back() / static_cast<double>(n);
-    }
+    for (const Mat34 &Pk : P_world)
+        if (!is_affine(Pk))
+            C.push_back(camera_centre(Pk));
+    for (const Eigen::Vector3d &Ck : C)
+        centroid += Ck / static_cast<double>(C.size());
     double spread = 0.0;
     for (const Eigen::Vector3d &Ck : C)
         spread = std::max(spread, (Ck - centroid).norm());
-    if (!(spread > 0.0))
+    if (C.size() < 2 && dlt_world(3) != 0.0) {
+        const Eigen::Vector3d Xd = dlt_world.head<3>() / dlt_world(3);
+        spread = C.empty() ? 1.0 : (C[0] - Xd).norm();
+        if (C.empty())
+            centroid = Xd;
+    }
+    if (!(spread > 0.0) || !std::isfinite(spread))
         spread = 1.0;
     Eigen::Matrix4d H = Eigen::Matrix4d::Identity(); // X_world = H X_norm
     H.topLeftCorner<3, 3>() *= spread;
@@ -137,18 +147,29 @@ OracleResult lm_oracle(const std::vector<Mat34> &P_world, const Points2 &x)
     }
 
     std::vector<Eigen::Vector4d> starts;
-    Eigen::Vector4d dlt = H.inverse() * triangulate_dlt(P_world, x);
+    Eigen::Vector4d dlt = H.inverse() * dlt_world;
     starts.push_back(dlt / dlt.norm());
     for (size_t k = 0; k < n; ++k) {
-        Eigen::Vector3d Ck = (C[k] - centroid) / spread;
-        Eigen::Vector3d d =
-            P[k].leftCols<3>().partialPivLu().solve(Eigen::Vector3d(x[k](0), x[k](1), 1.0));
-        d.normalize();
-        starts.push_back(Eigen::Vector4d(d(0), d(1), d(2), 0.0));
+        // The ray of x_k: X0 + s d.  A perspective camera's starts at its
+        // centre (plus the ray's point at infinity); an affine camera's ray
+        // is a line of direction d through its point nearest the origin.
+        Eigen::Vector3d X0, d;
+        if (!is_affine(P_world[k])) {
+            X0 = (camera_centre(P_world[k]) - centroid) / spread;
+            d = P[k].leftCols<3>().partialPivLu().solve(Eigen::Vector3d(x[k](0), x[k](1), 1.0));
+            d.normalize();
+            starts.push_back(Eigen::Vector4d(d(0), d(1), d(2), 0.0));
+        } else {
+            const Eigen::Matrix<double, 2, 3> A = P[k].block<2, 3>(0, 0);
+            const Eigen::Vector2d b = x[k] * P[k](2, 3) - P[k].block<2, 1>(0, 3);
+            X0 = A.transpose() * (A * A.transpose()).inverse() * b;
+            d = A.row(0).transpose().cross(A.row(1).transpose()).normalized();
+            starts.push_back(Eigen::Vector4d(X0(0), X0(1), X0(2), 1.0).normalized());
+        }
         for (int j = 0; j <= 10; ++j) {
             double t = 0.03 * std::pow(3.0, j);
             for (double s : {t, -t}) {
-                Eigen::Vector3d X = Ck + s * d;
+                Eigen::Vector3d X = X0 + s * d;
                 starts.push_back(Eigen::Vector4d(X(0), X(1), X(2), 1.0).normalized());
             }
         }

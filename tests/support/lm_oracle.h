@@ -34,7 +34,8 @@ struct OracleResult {
 };
 
 /* The multi-start minimisation described above, for any number (>= 2) of
- * finite cameras. */
+ * cameras, perspective or affine (an affine camera's starts are points
+ * along its ray, which has no centre to start from). */
 OracleResult lm_oracle(const std::vector<Mat34> &P, const Points2 &x);
 
 /* One LM run from Xh (in the frame of P); returns the local minimum it reaches

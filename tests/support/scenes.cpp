@@ -60,6 +60,49 @@ double angle_between(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
     return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
+// A point 1e-12 .. 1e-3 px from p, in a random direction.
+Eigen::Vector2d next_to(Rng &rng, const Eigen::Vector2d &p, double *d)
+{
+    *d = rng.log_uniform(1e-12, 1e-3);
+    const double a = rng.uniform(0.0, 2.0 * M_PI);
+    return p + *d * Eigen::Vector2d(std::cos(a), std::sin(a));
+}
+
+Config &near_epipole_config(Rng &rng, int n_views, Config &c)
+{
+    const Eigen::Vector3d w = rng.unit_vector();
+    const Eigen::Vector3d C0 = rng.in_cube(1.0);
+    const double s = rng.uniform(0.3, 2.0);
+    const Eigen::Vector3d C1 = C0 + s * w;
+    for (const Eigen::Vector3d &C : {C0, C1}) {
+        Eigen::Vector3d target = C + 10.0 * w + 10.0 * std::tan(3.0 * kDeg) * rng.in_cube(1.0);
+        c.P.push_back(aim(rng, random_intrinsics(rng), C, target));
+    }
+    const double z = rng.uniform(3.0, 15.0);
+    c.X_true = C1 + z * w;
+    for (int k = 2; k < n_views; ++k) {
+        const Eigen::Vector3d side = perpendicular(rng, w);
+        const Eigen::Vector3d C = C0 + rng.uniform(0.0, z) * w + rng.uniform(2.0, 6.0) * side;
+        c.P.push_back(aim(rng, random_intrinsics(rng), C, c.X_true + 0.2 * rng.in_cube(1.0)));
+    }
+    c.x = noisy_projections(rng, c.P, c.X_true, c.sigma);
+    const Points2 exact = project_all(c.P, c.X_true);
+    if (n_views == 2 && rng.uniform() < 1.0 / 3.0) {
+        // Next to camera 0's centre: view 1 on the image of that centre,
+        // view 0 anywhere in its image (this is a legal, if odd, input).
+        c.X_true = C0;
+        c.x[0] = Eigen::Vector2d(rng.uniform(0.0, 1000.0), rng.uniform(0.0, 1000.0));
+        c.x[1] = next_to(rng, project(c.P[1], C0), &c.epipole_px);
+        return c;
+    }
+    c.x[0] = next_to(rng, exact[0], &c.epipole_px);
+    if (rng.uniform() < 0.5) {
+        double d1;
+        c.x[1] = next_to(rng, exact[1], &d1);
+    }
+    return c;
+}
+
 } // namespace
 
 Scene paper_scene(const std::string &name)
@@ -166,6 +209,12 @@ const char *family_name(Family f)
         return "identical_pair";
     case Family::nearly_parallel:
         return "nearly_parallel";
+    case Family::near_epipole:
+        return "near_epipole";
+    case Family::affine:
+        return "affine";
+    case Family::mixed:
+        return "mixed";
     }
     return "?";
 }
@@ -274,6 +323,29 @@ Config random_config(Rng &rng, int n_views, Family family, double sigma_lo, doub
             Eigen::Vector3d C = -s * k * w;
             Eigen::Vector3d target = C + 10.0 * w + 10.0 * std::tan(3.0 * kDeg) * rng.in_cube(1.0);
             c.P.push_back(aim(rng, random_intrinsics(rng), C, target));
+        }
+        break;
+    }
+    case Family::near_epipole:
+        return near_epipole_config(rng, n_views, c);
+    case Family::affine:
+    case Family::mixed: {
+        // The generic placement, each camera affine (weak perspective at the
+        // distance of its target) or, in a mixed rig, by a coin -- with the
+        // first camera affine and the second perspective, so that both kinds
+        // are there whatever the coins say.
+        Eigen::Vector3d base = rng.unit_vector();
+        for (int k = 0; k < n_views; ++k) {
+            Eigen::Vector3d u;
+            do
+                u = rng.unit_vector();
+            while (angle_between(u, base) > 70.0 * kDeg);
+            const Eigen::Vector3d C = rng.uniform(3.0, 8.0) * u, target = rng.in_cube(0.5);
+            const bool affine =
+                family == Family::affine || k == 0 || (k > 1 && rng.uniform() < 0.5);
+            const Eigen::Vector3d up = perpendicular(rng, target - C);
+            c.P.push_back(affine ? affine_look_at_camera(random_intrinsics(rng), C, target, up)
+                                 : look_at_camera(random_intrinsics(rng), C, target, up));
         }
         break;
     }

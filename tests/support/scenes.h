@@ -54,7 +54,10 @@ enum class Family {
     skewed,         // strong skew, aspect 0.5 .. 2, off-centre principal point
     forward_motion, // centres on one line, point within 1 degree of it
     identical_pair, // a generic rig whose camera 1 is an exact copy of camera 0
-    nearly_parallel // parallel optical axes, centres within b, the point 20..200 b away
+    nearly_parallel, // parallel optical axes, centres within b, the point 20..200 b away
+    near_epipole,   // observations 1e-12 .. 1e-3 px from an epipole (see below)
+    affine,         // every camera affine (weak perspective, last row 0 0 0 d)
+    mixed           // affine and perspective cameras, at least one of each
 };
 
 const char *family_name(Family f);
@@ -65,10 +68,22 @@ struct Config {
     Eigen::Vector3d X_true;
     Points2 x; // observed pixels
     double sigma = 0.0;
+    double epipole_px = 0.0; // near_epipole: the distance used (px), else 0
 };
 
 /* A random rig of n_views cameras of the given family, a point, and noisy
- * observations with sigma log-uniform on [sigma_lo, sigma_hi] px. */
+ * observations with sigma log-uniform on [sigma_lo, sigma_hi] px.
+ *
+ * near_epipole: views 0 and 1 in forward motion (view 1 ahead of view 0,
+ * both looking down the line of their centres), and one of
+ *  - the point on that line ahead of both, so that it images on both
+ *    epipoles (the focus of expansion), observed 1e-12 .. 1e-3 px from it
+ *    in view 0 and, by a coin, also in view 1 or with noise there;
+ *  - two views only: view 1 observed 1e-12 .. 1e-3 px from its epipole, the
+ *    image of camera 0's centre, and view 0 anywhere in its image: the
+ *    optimum is a point next to camera 0's centre (X_true is that centre).
+ * Views 2 and up look at the point on the line from the side, with noise:
+ * they fix what the first two cannot. */
 Config random_config(Rng &rng, int n_views, Family family, double sigma_lo = 0.1,
                      double sigma_hi = 10.0);
 
