@@ -21,18 +21,28 @@ extern "C" {
 
 /*
  * Two views: minimise ||x0 - xh0||^2 + ||x1 - xh1||^2 subject to
- * xh0^T F xh1 = 0 (lib/doc/math.md, "Two views").
+ * xh0^T F xh1 = 0 (lib/doc/math.md, "Two views"), exactly: the global minimum at
+ * any distance from the epipoles, by the root of a monotone scalar
+ * equation (correct2.c).
  *
  * @param[in]  F      normalised fundamental matrix, x0^T F x1 = 0.
+ * @param[in]  basis  optri_f_basis() of F, or NULL to compute it here.
  * @param[in]  x      the two observed points.
- * @param[out] xh     the corrected points.
- * @param[out] iters  iterations used.
- * @return OPTRI_OK, OPTRI_NOT_CONVERGED (cap reached; xh is the last
- *         iterate), OPTRI_DEGENERATE (the constraint's gradient vanishes:
- *         both points at their epipoles).
+ * @param[out] xh     the corrected points; x itself where the data satisfy
+ *                    the constraint to rounding (a match on its epipole).
+ * @param[out] iters  Newton steps used (0 for data on the constraint).
+ * @return OPTRI_OK, OPTRI_NOT_CONVERGED (opt->max_iterations reached; xh is
+ *         the last iterate), OPTRI_DEGENERATE (non-finite input).
  */
-optri_status_t optri_correct2(const double F[3][3], const double x[2][2],
-                              const optri_options_t *opt, double xh[2][2], int *iters);
+optri_status_t optri_correct2(const double F[3][3], const optri_f_basis_t *basis,
+                              const double x[2][2], const optri_options_t *opt, double xh[2][2],
+                              int *iters);
+
+/* The basis of F, once per pair (rig.c).  e0, e1: the homogeneous
+ * epipoles (e0^T F = 0, F e1 = 0), best the images of the other camera's
+ * centre, exact to rounding; NULL: from F's null vectors. */
+void optri_f_basis(const double F[3][3], const double e0[3], const double e1[3],
+                   optri_f_basis_t *basis);
 
 /*
  * Three views: minimise sum_k ||x_k - xh_k||^2 subject to the nine
@@ -41,8 +51,11 @@ optri_status_t optri_correct2(const double F[3][3], const double x[2][2],
  * (eq. 33-35), by the paper's 9x9 path or the equivalent 6x6 one
  * (opt->solver).
  *
- * @return OPTRI_OK, OPTRI_NOT_CONVERGED, OPTRI_DEGENERATE (J has rank < 3:
- *         the points sit on epipoles or the trifocal geometry collapses).
+ * Data that satisfy the constraints to rounding are returned as they are
+ * (iters 0), also where J loses rank (two views on their mutual epipoles).
+ *
+ * @return OPTRI_OK, OPTRI_NOT_CONVERGED, OPTRI_DEGENERATE (J has rank < 3
+ *         at data off the variety: the trifocal geometry collapses there).
  */
 optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
                               const optri_options_t *opt, double xh[3][2], int *iters);

@@ -208,6 +208,11 @@ static int jacobian_has_rank3(const double J[9][6], double scale)
     return S[2] > JACOBIAN_RANK_ULPS * DBL_EPSILON * (S[0] > scale ? S[0] : scale);
 }
 
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
                               const optri_options_t *opt, double xh[3][2], int *iters)
 {
@@ -221,9 +226,21 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
         const double c[3] = {xh[2][0], xh[2][1], 1.0};
         const double zero = JACOBIAN_RANK_ULPS * DBL_EPSILON * jacobian_scale(a, b, c);
         optri_status_t st;
+        /* Data that satisfy the constraints to the rounding of their
+         * evaluation (|T| = 1, so |F_pq| <= ~|x0| |x1| |x2|) are their own
+         * optimum.  This is also what keeps exact data on the singular locus
+         * of the variety -- two views on their mutual epipoles, where J
+         * loses rank -- from looking degenerate. */
+        const double floor =
+            it == 1 ? 64.0 * DBL_EPSILON * sqrt(dot3(a, a) * dot3(b, b) * dot3(c, c)) : -1.0;
         if (opt->solver == OPTRI_SOLVER_FAST) {
             double J4[4][6], Fh4[4];
             residual4(T, a, b, c, J4, Fh4);
+            if (fabs(Fh4[0]) <= floor && fabs(Fh4[1]) <= floor && fabs(Fh4[2]) <= floor &&
+                fabs(Fh4[3]) <= floor) {
+                *iters = 0;
+                return OPTRI_OK;
+            }
             for (int r = 0; r < 4; ++r)
                 for (int q = 0; q < 6; ++q)
                     Fh4[r] += J4[r][q] * xt[q];
@@ -232,6 +249,13 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
             double J[9][6], F[3][3], Fh[9];
             optri_trilinear_jacobian(T, a, b, c, J);
             optri_trilinear(T, a, b, c, F);
+            int on_variety = 1;
+            for (int r = 0; r < 9; ++r)
+                on_variety = on_variety && fabs(F[r / 3][r % 3]) <= floor;
+            if (on_variety) {
+                *iters = 0;
+                return OPTRI_OK;
+            }
             if (it == 1 && !jacobian_has_rank3(J, jacobian_scale(a, b, c))) {
                 *iters = it;
                 return OPTRI_DEGENERATE;

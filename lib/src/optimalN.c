@@ -187,21 +187,21 @@ static void ray_candidates(int n, const double P[][3][4], const double C[][4], c
 }
 
 /* The two-view optimum of views i, j as a point. */
-static int pair_point(const double P[][3][4], const double x[][2], int i, int j,
-                      const optri_options_t *opt, double Xh[4])
+static int pair_point(const double P[][3][4], const double C[][4], const double x[][2], int i,
+                      int j, const optri_options_t *opt, double Xh[4])
 {
     double F[3][3], xp[2][2], xhp[2][2];
     int it;
     if (optri_fundamental(P[i], P[j], F) != OPTRI_OK)
         return 0;
     xp[0][0] = x[i][0], xp[0][1] = x[i][1], xp[1][0] = x[j][0], xp[1][1] = x[j][1];
-    if (optri_correct2(F, (const double(*)[2])xp, opt, xhp, &it) < 0)
+    if (optri_correct2(F, NULL, (const double(*)[2])xp, opt, xhp, &it) < 0)
         return 0;
-    return optri_intersect2(P[i], P[j], xhp[0], xhp[1], Xh) > 0.0;
+    return optri_intersect2(P[i], C[i], P[j], xhp[0], xhp[1], Xh) > 0.0;
 }
 
 /* The three-view optimum (FAST) of views i, i+1, i+2 as a point. */
-static int triplet_point(const double P[][3][4], const double x[][2], int i,
+static int triplet_point(const double P[][3][4], const double C[][4], const double x[][2], int i,
                          const optri_options_t *opt, double Xh[4])
 {
     double T[3][3][3], xt[3][2], xht[3][2];
@@ -217,7 +217,7 @@ static int triplet_point(const double P[][3][4], const double x[][2], int i,
     double best = 0.0, Xc[4];
     for (int a = 0; a < 3; ++a)
         for (int b = a + 1; b < 3; ++b) {
-            const double cond = optri_intersect2(P[i + a], P[i + b], xht[a], xht[b], Xc);
+            const double cond = optri_intersect2(P[i + a], C[i + a], P[i + b], xht[a], xht[b], Xc);
             if (cond > best)
                 best = cond, memcpy(Xh, Xc, sizeof Xc);
         }
@@ -228,9 +228,10 @@ static int triplet_point(const double P[][3][4], const double x[][2], int i,
  * their best-conditioned pair's intersection, polished.  *consistent says
  * whether the corrected points were the projections of one point (the
  * stacked constraints also vanish where the rays do not meet). */
-static double projection_point(int n, const double P[][3][4], const double (*T)[3][3][3],
-                               const double x[][2], const optri_options_t *opt, double Xh[4],
-                               int *iters, int *consistent)
+static double projection_point(int n, const double P[][3][4], const double C[][4],
+                               const double (*T)[3][3][3], const double x[][2],
+                               const optri_options_t *opt, double Xh[4], int *iters,
+                               int *consistent)
 {
     double xh[OPTRI_MAX_VIEWS][2], Xc[4];
     *consistent = 0;
@@ -243,7 +244,7 @@ static double projection_point(int n, const double P[][3][4], const double (*T)[
                   (x[k][1] - xh[k][1]) * (x[k][1] - xh[k][1]);
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
-            const double cond = optri_intersect2(P[i], P[j], xh[i], xh[j], Xc);
+            const double cond = optri_intersect2(P[i], C[i], P[j], xh[i], xh[j], Xc);
             if (cond > best)
                 best = cond, memcpy(Xh, Xc, sizeof Xc);
         }
@@ -268,7 +269,7 @@ double optri_optimal_n(int n, const double P[][3][4], const double C[][4],
     /* The primary solution. */
     if (projection) {
         int consistent;
-        E = projection_point(n, P, T, x, opt, Xh, &rep->iterations, &consistent);
+        E = projection_point(n, P, C, T, x, opt, Xh, &rep->iterations, &consistent);
         settled = consistent;
         if (isfinite(E))
             E = optri_lm_point(n, P, x, Xh, opt->max_iterations, opt->tol, NULL, &still);
@@ -301,10 +302,10 @@ double optri_optimal_n(int n, const double P[][3][4], const double C[][4],
             consider(n, P, x, opt, Xs, &E, Xh, &rep->candidates);
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j)
-                if (pair_point(P, x, i, j, opt, Xs))
+                if (pair_point(P, C, x, i, j, opt, Xs))
                     consider(n, P, x, opt, Xs, &E, Xh, &rep->candidates);
         for (int i = 0; i + 2 < n; ++i)
-            if (triplet_point(P, x, i, opt, Xs))
+            if (triplet_point(P, C, x, i, opt, Xs))
                 consider(n, P, x, opt, Xs, &E, Xh, &rep->candidates);
         rep->unsettled = !(E1 <= E * (1.0 + 1e-9) + 1e-20);
     }

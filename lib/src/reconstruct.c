@@ -57,29 +57,59 @@ static double plane_row(const double P[3][4], double u, int r, double out[4])
     return s;
 }
 
-double optri_intersect2(const double P0[3][4], const double P1[3][4], const double x0[2],
-                        const double x1[2], double Xh[4])
+double optri_intersect2(const double P0[3][4], const double C0[4], const double P1[3][4],
+                        const double x0[2], const double x1[2], double Xh[4])
 {
-    double a[4], b[4], c[4], d[4], Xa[4], Xb[4];
-    const double ab = plane_row(P0, x0[0], 0, a) * plane_row(P0, x0[1], 1, b);
-    const double nc = plane_row(P1, x1[0], 0, c), nd = plane_row(P1, x1[1], 1, d);
-    optri_null4(a, b, c, Xa);
-    optri_null4(a, b, d, Xb);
-    double na = 0.0, nb = 0.0;
-    for (int k = 0; k < 4; ++k)
-        na += Xa[k] * Xa[k], nb += Xb[k] * Xb[k];
-    /* |null4(a, b, c)| / (|a| |b| |c|) is the volume spanned by the three
-     * unit planes: compare the squares, so that no row needs a sqrt. */
-    const double ca = ab * nc > 0.0 ? na / (ab * nc) : 0.0;
-    const double cb = ab * nd > 0.0 ? nb / (ab * nd) : 0.0;
-    const double *X = ca >= cb ? Xa : Xb;
-    const double cond2 = ca >= cb ? ca : cb;
-    if (!(cond2 > 0.0))
+    double a[4], b[4], c[4], d[4];
+    plane_row(P0, x0[0], 0, a);
+    plane_row(P0, x0[1], 1, b);
+    plane_row(P1, x1[0], 0, c);
+    plane_row(P1, x1[1], 1, d);
+    /* Ray 0: its direction D (the normals of its two planes crossed; a
+     * point at infinity) and a finite anchor A on it -- the centre, or for
+     * an affine camera, whose centre is that same direction, the ray's
+     * point on the plane through the origin normal to it. */
+    const double D[4] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                         a[0] * b[1] - a[1] * b[0], 0.0};
+    const double DD = D[0] * D[0] + D[1] * D[1] + D[2] * D[2];
+    double A[4];
+    const double CC = C0[0] * C0[0] + C0[1] * C0[1] + C0[2] * C0[2] + C0[3] * C0[3];
+    if (C0[3] * C0[3] > 1e-24 * CC) {
+        for (int k = 0; k < 4; ++k)
+            A[k] = C0[k];
+    } else {
+        optri_null4(a, b, D, A);
+    }
+    /* The plane of view 1 that ray 0 crosses at the larger angle. */
+    const double cD = c[0] * D[0] + c[1] * D[1] + c[2] * D[2];
+    const double dD = d[0] * D[0] + d[1] * D[1] + d[2] * D[2];
+    const double cn = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    const double dn = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const double sc = cn * DD > 0.0 ? cD * cD / (cn * DD) : 0.0;
+    const double sd = dn * DD > 0.0 ? dD * dD / (dn * DD) : 0.0;
+    const double *e = sc >= sd ? c : d;
+    const double eD = sc >= sd ? cD : dD, s2 = sc >= sd ? sc : sd;
+    /* A sine at the rounding of the dot products (1e-14, squared) is zero:
+     * ray 0 lies in both planes of ray 1 (the rays are one line) or is
+     * parallel to it (they meet at infinity), and the point is not made
+     * here (the caller's DLT gives the point at infinity). */
+    if (!(s2 > 1e-28))
         return 0.0;
-    const double s = (X[3] < 0.0 ? -1.0 : 1.0) / sqrt(ca >= cb ? na : nb);
+    /* X = (e.D) A - (e.A) D: on ray 0 to the rounding of A and D, whatever
+     * the angle (null4(a, b, e) would carry rounding / sin(angle) into
+     * every coordinate), and on e exactly. */
+    const double eA = e[0] * A[0] + e[1] * A[1] + e[2] * A[2] + e[3] * A[3];
+    double X[4], n = 0.0;
+    for (int k = 0; k < 4; ++k) {
+        X[k] = eD * A[k] - eA * D[k];
+        n += X[k] * X[k];
+    }
+    if (!(n > 0.0))
+        return 0.0;
+    const double sg = (X[3] < 0.0 ? -1.0 : 1.0) / sqrt(n);
     for (int k = 0; k < 4; ++k)
-        Xh[k] = s * X[k];
-    return sqrt(cond2);
+        Xh[k] = sg * X[k];
+    return sqrt(s2);
 }
 
 double optri_project(const double P[3][4], const double Xh[4], double x[2])
@@ -97,10 +127,37 @@ double optri_reprojection_error(int n, const double P[][3][4], const double x[][
 {
     double E = 0.0, u[2];
     for (int k = 0; k < n; ++k) {
+        if (optri_at_centre(P[k], Xh))
+            continue; /* every ray of camera k passes through X */
         optri_project(P[k], Xh, u);
         E += (x[k][0] - u[0]) * (x[k][0] - u[0]) + (x[k][1] - u[1]) * (x[k][1] - u[1]);
     }
     return E;
+}
+
+/* |P Xh| <= tau |P| |Xh| (Frobenius norm of P): Xh within tau, relative,
+ * of the null space of P, i.e. of its centre.  No square roots. */
+static int centre_within(const double P[3][4], const double Xh[4], double tau)
+{
+    double px = 0.0, pp = 0.0;
+    for (int r = 0; r < 3; ++r) {
+        const double *q = P[r];
+        const double w = q[0] * Xh[0] + q[1] * Xh[1] + q[2] * Xh[2] + q[3] * Xh[3];
+        px += w * w;
+        pp += q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    }
+    const double xx = Xh[0] * Xh[0] + Xh[1] * Xh[1] + Xh[2] * Xh[2] + Xh[3] * Xh[3];
+    return px <= tau * tau * pp * xx;
+}
+
+int optri_at_centre(const double P[3][4], const double Xh[4])
+{
+    return centre_within(P, Xh, OPTRI_AT_CENTRE);
+}
+
+int optri_near_centre(const double P[3][4], const double Xh[4])
+{
+    return centre_within(P, Xh, OPTRI_NEAR_CENTRE);
 }
 
 /* Reprojection residuals of X over n views, accumulated into the
@@ -115,7 +172,12 @@ static double gauss_newton_system(int n, const double P[][3][4], const double x[
         for (int b = 0; b < 3; ++b)
             H[a][b] = 0.0;
     }
+    const double Xh[4] = {X[0], X[1], X[2], 1.0};
     for (int k = 0; k < n; ++k) {
+        /* A view whose centre X sits at has no residual (every ray of it
+         * passes through X) and no usable derivative: it is left out. */
+        if (optri_at_centre(P[k], Xh))
+            continue;
         double p[3];
         for (int r = 0; r < 3; ++r)
             p[r] = P[k][r][0] * X[0] + P[k][r][1] * X[1] + P[k][r][2] * X[2] + P[k][r][3];
@@ -178,16 +240,22 @@ optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign
 {
     int pos = 0, neg = 0;
     for (int k = 0; k < n; ++k) {
-        const double w =
-            P[k][2][0] * Xh[0] + P[k][2][1] * Xh[1] + P[k][2][2] * Xh[2] + P[k][2][3] * Xh[3];
+        /* An affine camera (det M = 0: its last row is 0 0 0 p34) looks at
+         * the world along parallel rays and puts nothing behind itself; a
+         * point at a camera's centre -- where a match on its epipole puts
+         * it -- has rounding for the sign of its depth.  Neither votes. */
+        if (sign[k] == 0.0 || optri_at_centre(P[k], Xh))
+            continue;
+        const double *r = P[k][2];
+        const double w = r[0] * Xh[0] + r[1] * Xh[1] + r[2] * Xh[2] + r[3] * Xh[3];
+        if (!(w != 0.0) || !isfinite(w))
+            return OPTRI_DEGENERATE; /* on the principal plane: at infinity in that image */
         /* A homogeneous point with Xh[3] < 0 is the same point as -Xh. */
         const double depth = sign[k] * w * (Xh[3] < 0.0 ? -1.0 : 1.0);
         if (depth > 0.0)
             ++pos;
-        else if (depth < 0.0)
-            ++neg;
         else
-            return OPTRI_DEGENERATE;
+            ++neg;
     }
     return (pos && neg) ? OPTRI_BEHIND_CAMERA : OPTRI_OK;
 }

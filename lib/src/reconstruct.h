@@ -27,40 +27,77 @@ optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2], int
 
 /*
  * The meeting point of the rays of two consistent image points (x0 and x1
- * satisfy the epipolar constraint of P0, P1), in closed form: the null
- * vector of view 0's two planes and one plane of view 1, by the generalised
- * cross product.  Of view 1's two planes the one that yields the larger
- * (better conditioned) vector is used.  About 150 flops against the ~2000 of
- * a 4x4 Jacobi SVD.  Xh is unit norm with Xh[3] >= 0.
- * Returns the conditioning of the intersection: the volume spanned by the
- * three unit planes used, in [0, 1]; 0 (Xh untouched) when the rays
- * coincide.
+ * satisfy the epipolar constraint of P0, P1), in closed form: the point of
+ * ray 0 -- its anchor (C0, the unit centre of P0, or for an affine P0 a
+ * finite point of the ray) moved along its direction -- on the plane of
+ * ray 1 (of its two) that ray 0 crosses at the larger angle.  X is on ray 0
+ * to rounding however narrow the angle, so its projections into view 0
+ * stay exact; only its place along the ray inherits 1 / angle.  About 70
+ * flops against the ~2000 of a 4x4 Jacobi SVD.  Xh is unit norm with
+ * Xh[3] >= 0.
+ * Returns the sine of that angle, in [0, 1]: how well the rays fix the
+ * point; 0 (Xh untouched) when ray 0 lies in both planes (the rays are one
+ * line) or is parallel to ray 1, to rounding (a sine below 1e-14).
  */
-double optri_intersect2(const double P0[3][4], const double P1[3][4], const double x0[2],
-                        const double x1[2], double Xh[4]);
+double optri_intersect2(const double P0[3][4], const double C0[4], const double P1[3][4],
+                        const double x0[2], const double x1[2], double Xh[4]);
 
 /* Project Xh through P; returns the third coordinate (the projective depth
  * up to the sign of det M). */
 double optri_project(const double P[3][4], const double Xh[4], double x[2]);
 
-/* Sum over n views of ||x_k - pi(P_k Xh)||^2, units of P. */
+/*
+ * Whether Xh sits at the centre of camera P to working precision: |P Xh|
+ * within OPTRI_AT_CENTRE of |P| |Xh| (Frobenius norm), i.e. Xh in the null
+ * space of P to that precision.  A match on its epipole puts the optimal
+ * point there (the ray of the other view is the baseline).  The projection
+ * of such a point is rounding divided by rounding, while every ray of the
+ * camera passes through it: the view's observation is its own corrected
+ * point, it adds nothing to E, and its depth has no sign.  1e-12 of the
+ * scale of a unit-norm Xh is far below any resolvable distance to a camera,
+ * and far above the rounding of P Xh (~1e-16).  Affine cameras have their
+ * centre at infinity: a finite point is never at it.
+ */
+#define OPTRI_AT_CENTRE 1e-12
+int optri_at_centre(const double P[3][4], const double Xh[4]);
+
+/*
+ * Whether Xh is near the centre of camera P: |P Xh| within
+ * OPTRI_NEAR_CENTRE of |P| |Xh|.  Projecting through P multiplies the
+ * rounding of Xh by about |P| |Xh| / |P Xh|: beyond 100 that is ~1e-11 px
+ * and more, worse than a two-view correction's own points (exact to the
+ * rounding of F, 1e-13 .. 1e-12 px), which then serve as the corrected
+ * points (result.c).  Ordinary points have ratios of 2 .. 20; matches next
+ * to an epipole put the point next to a centre, where the ratio grows
+ * without bound.
+ */
+#define OPTRI_NEAR_CENTRE 1e-2
+int optri_near_centre(const double P[3][4], const double Xh[4]);
+
+/* Sum over n views of ||x_k - pi(P_k Xh)||^2, units of P; a view whose
+ * centre Xh is at (optri_at_centre()) adds nothing. */
 double optri_reprojection_error(int n, const double P[][3][4], const double x[][2],
                                 const double Xh[4]);
 
 /*
- * Gauss-Newton on the reprojection error over the inhomogeneous point
- * X = Xh[0..2] / Xh[3], started at Xh.  A step is kept only if it lowers
- * the error, so the result is never worse than the start; *E is updated.
- * Skipped (no change) when the point is at or near infinity.
+ * Gauss-Newton on the reprojection error (as optri_reprojection_error())
+ * over the inhomogeneous point X = Xh[0..2] / Xh[3], started at Xh.  A step
+ * is kept only if it lowers the error, so the result is never worse than
+ * the start; *E is updated.  Skipped (no change) when the point is at or
+ * near infinity.
  */
 void optri_refine_point(int n, const double P[][3][4], const double x[][2], double Xh[4],
                         double *E);
 
 /*
  * Cheirality of Xh over n views: OPTRI_OK when every depth
- * sign_k * (P_k^3 . Xh) has the same sign (all positive, or all negative:
- * lib/doc/math.md, "Cheirality"), OPTRI_BEHIND_CAMERA when they disagree,
- * OPTRI_DEGENERATE when a depth is exactly zero or not finite.
+ * sign_k * (P_k^3 . Xh) that has a sign has the same one (all positive, or
+ * all negative: lib/doc/math.md, "Cheirality"), OPTRI_BEHIND_CAMERA when
+ * they disagree, OPTRI_DEGENERATE when a depth is exactly zero away from
+ * the camera's centre (the point is at infinity in that image) or not
+ * finite.  Views without a depth sign do not vote: affine cameras
+ * (sign_k = 0), and views whose centre the point sits at
+ * (optri_at_centre()).  With no vote at all the point is OK.  Any n.
  */
 optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign[],
                                 const double Xh[4]);

@@ -155,8 +155,8 @@ static void orient_direction(const optri_rig_t *rig, double Xh[4])
 }
 
 optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *trk,
-                                  const double Xh_in[4], optri_status_t st, optri_point_t *pt,
-                                  double (*x_corr)[2])
+                                  const double Xh_in[4], const double xh[][2], optri_status_t st,
+                                  optri_point_t *pt, double (*x_corr)[2])
 {
     const int n = trk->n;
     double Xh[4] = {Xh_in[0], Xh_in[1], Xh_in[2], Xh_in[3]};
@@ -179,9 +179,25 @@ optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *t
     if (x_corr && !trk->full)
         for (int k = 0; k < rig->n_views; ++k)
             x_corr[k][0] = x_corr[k][1] = NAN; /* the views the track lacks */
+    /* Next to a camera centre the point's own rounding, divided by a tiny
+     * depth, spoils its projections -- in that view, and through the
+     * intersection that put it there, in the others -- and a point the
+     * rays do not determine (st degenerate) is any point of a line: the
+     * correction's points are then the answer in every view. */
+    int from_xh = xh && st == OPTRI_DEGENERATE;
+    for (int m = 0; xh && m < n; ++m)
+        from_xh = from_xh || optri_near_centre(trk->P[m], Xh);
     for (int m = 0; m < n; ++m) {
         double u[2];
-        optri_project(rig->P_pix[trk->idx[m]], Xh, u);
+        if (from_xh) {
+            u[0] = xh[m][0] * rig->f0, u[1] = xh[m][1] * rig->f0;
+        } else if (optri_at_centre(trk->P[m], Xh)) {
+            /* Every ray of the camera passes through its centre: the view
+             * is at its observation (reconstruct.h, optri_at_centre()). */
+            u[0] = trk->x_pix[m][0], u[1] = trk->x_pix[m][1];
+        } else {
+            optri_project(rig->P_pix[trk->idx[m]], Xh, u);
+        }
         const double du = trk->x_pix[m][0] - u[0], dv = trk->x_pix[m][1] - u[1];
         pt->err_px2 += du * du + dv * dv;
         if (x_corr)

@@ -72,15 +72,22 @@ void optri_point_fill_nan(optri_point_t *pt, optri_status_t st, int n_views, dou
  * X_h (unit norm, w >= 0; a point at infinity gets w = 0 and the direction
  * in front of the first camera that has a depth), X_world, err_px2 over the
  * observed views and, when x_corr is not NULL, the corrected points of all
- * rig->n_views views (the projections of X_h; NaN for views the track
- * lacks).  When st is OPTRI_OK it becomes OPTRI_DEGENERATE for a point that
- * is not finite or at infinity, else the cheirality verdict over the
- * observed views; other statuses are kept.  pt->iterations is not written.
- * Returns the final status (also in pt->status).
+ * rig->n_views views (NaN for views the track lacks).  The corrected points
+ * are the projections of X_h -- exact in the cameras, where a correction's
+ * points are exact only to the rounding of F or T -- unless X_h is near a
+ * camera's centre (optri_near_centre()), where projecting divides its
+ * rounding by a small depth, or st is OPTRI_DEGENERATE (X_h is one point of
+ * a line): then they are xh (f0-scaled, in track order: the correction that
+ * gave Xh, when it is the answer), or without one, in a view whose centre
+ * X_h is at (optri_at_centre()), the observation.  When st is OPTRI_OK it
+ * becomes OPTRI_DEGENERATE for a point that is not finite or at infinity,
+ * else the cheirality verdict over the observed views; other statuses are
+ * kept.  pt->iterations is not written.  Returns the final status (also in
+ * pt->status).
  */
 optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *trk,
-                                  const double Xh[4], optri_status_t st, optri_point_t *pt,
-                                  double (*x_corr)[2]);
+                                  const double Xh[4], const double xh[][2], optri_status_t st,
+                                  optri_point_t *pt, double (*x_corr)[2]);
 
 /* The classic per-point struct: NaN fill from view `from` on, and the copy
  * of a finished point into it. */

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "correct.h"
 #include "dense.h"
 #include "optri/geometry.h"
 #include "optri/optri.h"
@@ -106,8 +107,19 @@ optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[
             }
             /* Every pair's F once here, rather than for each point that needs
              * a pair candidate (triangulate.c) or a two-view correction. */
-            if (optri_fundamental(rig->P[i], rig->P[j], rig->F[optri_pair_index(i, j)]) != OPTRI_OK)
+            const int pair = optri_pair_index(i, j);
+            if (optri_fundamental(rig->P[i], rig->P[j], rig->F[pair]) != OPTRI_OK)
                 rig->degenerate = 1;
+            /* The epipoles as the images of the other centre: exact to
+             * rounding, where F's null vectors are exact only to its
+             * conditioning. */
+            double ei[3], ej[3];
+            for (int r = 0; r < 3; ++r) {
+                ei[r] = ej[r] = 0.0;
+                for (int c = 0; c < 4; ++c)
+                    ei[r] += rig->P[i][r][c] * C[j][c], ej[r] += rig->P[j][r][c] * C[i][c];
+            }
+            optri_f_basis(rig->F[pair], ei, ej, &rig->F_basis[pair]);
         }
         rig->n_centres += new_centre;
     }

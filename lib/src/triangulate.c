@@ -26,11 +26,12 @@
  * than the 1e-9 promised, so its point is polished (point_from_corrected). */
 #define SETTLED_ITERATIONS 6
 
-/* Conditioning of a two-ray intersection (optri_intersect2: the volume of
- * the three unit planes) below which the rays are within ~3 degrees of each
- * other: forward motion or a far point, where the closed form leaves X less
- * exact than promised and the point is polished. */
-#define NARROW_RAYS 0.05
+/* Rays that meet at an angle below this (optri_intersect2()) fix no point
+ * to working precision: the depth along them is then as free as that of a
+ * point beyond 1e10 baselines (result.c, at infinity).  Two rays on the
+ * line of their centres -- both points on their epipoles -- are the extreme
+ * case. */
+#define UNDETERMINED_RAYS 1e-10
 
 /* E (normalised) at which a noise-free point stops: 1e-20 is 1e-14 px^2
  * at f0 = 600, the rounding floor of a corrected point.  Comparisons of E
@@ -39,12 +40,13 @@
 
 /* Best 3-D point for the corrected points xh (normalised): eq. 40 on the
  * corrected points, then a Gauss-Newton polish of X.  Returns E (normalised)
- * of the result, and whether the corrected points were consistent, i.e.
- * the reprojections of X: the trilinear iteration can converge onto a
+ * of the point, whether the corrected points were consistent, i.e. the
+ * reprojections of X -- the trilinear iteration can converge onto a
  * spurious component of the variety where all nine F_pq vanish but the rays
- * do not meet (lib/doc/math.md, "Safeguards"). */
+ * do not meet (lib/doc/math.md, "Safeguards") -- and in *cond how well the
+ * best pair of rays fixes X (UNDETERMINED_RAYS). */
 static double point_from_corrected(const optri_track_t *trk, const double xh[][2], int settled,
-                                   double Xh[4], int *consistent)
+                                   double Xh[4], int *consistent, double *cond)
 {
     const int n = trk->n;
     const double(*xn)[2] = (const double(*)[2])trk->xn;
@@ -58,27 +60,56 @@ static double point_from_corrected(const optri_track_t *trk, const double xh[][2
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
             double Xc[4];
-            const double cond = optri_intersect2(trk->P[i], trk->P[j], xh[i], xh[j], Xc);
-            if (cond > best)
-                best = cond, memcpy(Xh, Xc, sizeof Xc);
+            const double c = optri_intersect2(trk->P[i], trk->C[i], trk->P[j], xh[i], xh[j], Xc);
+            if (c > best)
+                best = c, memcpy(Xh, Xc, sizeof Xc);
         }
     if (!(best > 0.0))
         optri_dlt(n, trk->P, xh, 1, Xh);
+    *cond = best;
     double E = optri_reprojection_error(n, trk->P, xn, Xh);
     /* Consistency: the claimed E and the E of X agree to 1e-6 relative, or
-     * to the rounding floor of a noise-free point. */
-    *consistent = E <= E_corr * (1.0 + 1e-6) + E_ROUNDING_FLOOR;
-    /* Two consistent views with well separated rays need no polish: X lies
-     * on ray 0 and on a plane of ray 1 exactly, and the epipolar constraint
-     * puts the rest of x^1 on it too.  Narrow rays (NARROW_RAYS: forward
-     * motion, far points) leave X, and so E, less exact than the
-     * 1e-9 we promise; with three views the third ray meets only to the
-     * precision of the trilinear fit; and a correction that ran long or
-     * hit the cap (gross outliers converge slowly) is not at its fixed
-     * point.  Gauss-Newton on X restores all of these. */
-    if (n > 2 || !*consistent || best < NARROW_RAYS || !settled)
+     * to the rounding floor of a noise-free point.  Two views need no check:
+     * the epipolar constraint is exactly the condition that the two rays
+     * meet (and where X sits at a camera centre, E of X is that camera's
+     * rounding, while the corrected points are exact). */
+    *consistent = n == 2 || E <= E_corr * (1.0 + 1e-6) + E_ROUNDING_FLOOR;
+    /* Two views need no polish once their correction has converged: the
+     * intersection puts X on ray 0 and on a plane of ray 1 exactly
+     * (optri_intersect2()), and the epipolar constraint puts the rest of
+     * x^1 on it too, however narrow the angle of the rays.  With three
+     * views the third ray meets only to the precision of the trilinear
+     * fit; and a correction that ran long or hit the cap (gross outliers
+     * converge slowly) is not at its fixed point.  Gauss-Newton on X
+     * restores both. */
+    if (n > 2 || !*consistent || !settled)
         optri_refine_point(n, trk->P, xn, Xh, &E);
     return E;
+}
+
+/* How well the rays of the point Xh's corrected points fix it: the best
+ * pair's intersection conditioning (UNDETERMINED_RAYS).  A view whose
+ * centre Xh is at contributes the ray of its observation; two views from
+ * one centre fix nothing (their rays meet at the centre, wherever X is). */
+static double rays_cond(const optri_rig_t *rig, const optri_track_t *trk, const double Xh[4])
+{
+    const int n = trk->n;
+    double u[OPTRI_MAX_VIEWS][2], Xc[4], best = 0.0;
+    for (int k = 0; k < n; ++k) {
+        if (optri_at_centre(trk->P[k], Xh))
+            u[k][0] = trk->xn[k][0], u[k][1] = trk->xn[k][1];
+        else
+            optri_project(trk->P[k], Xh, u[k]);
+    }
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            if (rig->centre_of[trk->idx[i]] == rig->centre_of[trk->idx[j]])
+                continue;
+            const double c = optri_intersect2(trk->P[i], trk->C[i], trk->P[j], u[i], u[j], Xc);
+            if (c > best)
+                best = c;
+        }
+    return best;
 }
 
 /* Another candidate, for doubtful three-view cases: optimal correction of
@@ -91,14 +122,16 @@ static double candidate_pair(const optri_rig_t *rig, const optri_track_t *trk,
     double xp[2][2], xhp[2][2];
     int it;
     xp[0][0] = xn[i][0], xp[0][1] = xn[i][1], xp[1][0] = xn[j][0], xp[1][1] = xn[j][1];
-    if (optri_correct2(rig->F[optri_pair_index(trk->idx[i], trk->idx[j])], (const double(*)[2])xp,
-                       opt, xhp, &it) < 0 ||
-        !(optri_intersect2(trk->P[i], trk->P[j], xhp[0], xhp[1], Xh) > 0.0))
+    const int pair = optri_pair_index(trk->idx[i], trk->idx[j]);
+    if (optri_correct2(rig->F[pair], &rig->F_basis[pair], (const double(*)[2])xp, opt, xhp, &it) <
+            0 ||
+        !(optri_intersect2(trk->P[i], trk->C[i], trk->P[j], xhp[0], xhp[1], Xh) > 0.0))
         return INFINITY;
     double E = optri_reprojection_error(trk->n, trk->P, xn, Xh);
     optri_refine_point(trk->n, trk->P, xn, Xh, &E);
     return E;
 }
+
 /* Near forward motion -- the point within a few degrees of the line through
  * two camera centres, so that it images close to an epipole -- the
  * trilinear projection can oscillate or settle in a local minimum
@@ -138,8 +171,8 @@ static optri_status_t triangulate_23(const optri_rig_t *rig, const optri_track_t
     optri_status_t st;
     int iters = 0;
     if (n == 2) {
-        st =
-            optri_correct2(rig->F[optri_pair_index(trk->idx[0], trk->idx[1])], xn, opt, xh, &iters);
+        const int pair = optri_pair_index(trk->idx[0], trk->idx[1]);
+        st = optri_correct2(rig->F[pair], &rig->F_basis[pair], xn, opt, xh, &iters);
     } else {
         /* The rig's tensor when the track is views 0, 1, 2; another triplet
          * of a larger rig costs its 27 determinants here. */
@@ -152,10 +185,18 @@ static optri_status_t triangulate_23(const optri_rig_t *rig, const optri_track_t
         st = optri_correct3(Tt, xn, opt, xh, &iters);
     }
     int consistent = 0;
-    double E = INFINITY;
+    double E = INFINITY, cond = 0.0;
     if (st != OPTRI_DEGENERATE)
         E = point_from_corrected(trk, (const double(*)[2])xh,
-                                 st == OPTRI_OK && iters <= SETTLED_ITERATIONS, Xh, &consistent);
+                                 st == OPTRI_OK && iters <= SETTLED_ITERATIONS, Xh, &consistent,
+                                 &cond);
+    /* A two-view correction that converged is the answer, X the point its
+     * points image.  Next to a camera centre -- where a match on its epipole
+     * puts X -- the projection of X divides rounding by a tiny depth and
+     * would move the other point; the correction's own points are exact
+     * there (result.c).  (A three-view correction is exact only to its
+     * tolerance, and its X is polished: the projections are the answer.) */
+    int answer_is_correction = n == 2 && st == OPTRI_OK;
     if (n == 3 && (st != OPTRI_OK || !consistent || near_baseline(trk, Xh))) {
         /* The projection did not settle, or may have settled in a local
          * minimum (lib/doc/math.md, "Safeguards"): compare with the linear
@@ -163,28 +204,44 @@ static optri_status_t triangulate_23(const optri_rig_t *rig, const optri_track_t
          * the views, and keep the best.  If one of them beats the
          * projection, the projection failed: say so. */
         const double E_proj = E;
+        int replaced = 0;
         double Xc[4];
         optri_dlt(n, trk->P, xn, 1, Xc);
         double Ec = optri_reprojection_error(n, trk->P, xn, Xc);
         optri_refine_point(n, trk->P, xn, Xc, &Ec);
         if (Ec < E)
-            E = Ec, memcpy(Xh, Xc, sizeof Xc);
+            E = Ec, memcpy(Xh, Xc, sizeof Xc), replaced = 1;
         for (int j = 1; j < n; ++j)
             for (int i = 0; i < j; ++i) {
                 Ec = candidate_pair(rig, trk, opt, i, j, Xc);
                 if (Ec < E)
-                    E = Ec, memcpy(Xh, Xc, sizeof Xc);
+                    E = Ec, memcpy(Xh, Xc, sizeof Xc), replaced = 1;
             }
+        /* A correction that could not start (its Jacobian lost rank: the
+         * points sit where the variety is singular, off it) leaves the
+         * candidates to answer, and the status says the projection did not
+         * run. */
+        if (st == OPTRI_DEGENERATE && isfinite(E))
+            st = OPTRI_NOT_CONVERGED;
         if (st == OPTRI_OK && (!consistent || E < E_proj * (1.0 - 1e-9) - E_ROUNDING_FLOOR))
             st = OPTRI_NOT_CONVERGED;
+        if (replaced) {
+            cond = rays_cond(rig, trk, Xh);
+            answer_is_correction = 0;
+        }
     }
     if (!isfinite(E)) {
         /* Degenerate correction: report the linear point for what it is. */
         optri_dlt(n, trk->P, xn, 1, Xh);
         st = OPTRI_DEGENERATE;
+    } else if (!(cond > UNDETERMINED_RAYS)) {
+        /* The data do not determine the point: every pair of rays is one
+         * line to working precision (lib/doc/math.md, "Degenerate"). */
+        st = OPTRI_DEGENERATE;
     }
     pt->iterations = iters;
-    return optri_point_finish(rig, trk, Xh, st, pt, x_corr);
+    return optri_point_finish(rig, trk, Xh, answer_is_correction ? (const double(*)[2])xh : NULL,
+                              st, pt, x_corr);
 }
 
 /* Four views or more, or three with two centres in common: the n-view
@@ -217,11 +274,15 @@ static optri_status_t triangulate_n(const optri_rig_t *rig, const optri_track_t 
     if (!isfinite(E)) {
         optri_dlt(n, trk->P, xn, 1, Xh);
         st = OPTRI_DEGENERATE;
+    } else if (!(rays_cond(rig, trk, Xh) > UNDETERMINED_RAYS)) {
+        /* The same rule as for two and three views: degenerate when the
+         * data do not determine the point (every ray is one line). */
+        st = OPTRI_DEGENERATE;
     } else if (rep.unsettled || !rep.stationary) {
         st = OPTRI_NOT_CONVERGED;
     }
     pt->iterations = rep.iterations;
-    return optri_point_finish(rig, trk, Xh, st, pt, x_corr);
+    return optri_point_finish(rig, trk, Xh, NULL, st, pt, x_corr);
 }
 
 optri_status_t optri_point_triangulate(const optri_rig_t *rig, const optri_options_t *opt,
@@ -251,7 +312,7 @@ optri_status_t optri_point_triangulate(const optri_rig_t *rig, const optri_optio
         st = support == OPTRI_DEGENERATE || centres < 2 ? OPTRI_DEGENERATE
                                                         : (lin < 0 ? OPTRI_DEGENERATE : lin);
         pt->iterations = 0;
-        return optri_point_finish(rig, &trk, Xh, st, pt, x_corr);
+        return optri_point_finish(rig, &trk, Xh, NULL, st, pt, x_corr);
     }
     if (trk.n <= 3 && centres == trk.n)
         return triangulate_23(rig, &trk, opt, pt, x_corr);

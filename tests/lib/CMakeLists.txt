@@ -1,7 +1,7 @@
 # Check unit tests of the C core: one executable and one CTest test per
 # *_test.c / *_test.cpp file in this folder, named after the file; one
 # file per lib/src source file, plus the suites that cut across them
-# (global_minimum, statistics, invariance, house, bad_input).
+# (global_minimum, statistics, invariance, house, bad_input, edge_geometry).
 # Each may use Eigen, OpenCV and tests/support as independent oracles.
 find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 file(GLOB _optri_lib_tests CONFIGURE_DEPENDS

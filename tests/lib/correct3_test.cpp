@@ -135,31 +135,41 @@ START_TEST(the_iteration_cap_is_reported_not_converged)
 }
 END_TEST
 
-START_TEST(a_point_on_the_line_of_the_centres_is_degenerate)
+START_TEST(points_on_the_singular_line_of_the_variety_are_their_own_correction)
 {
     // Forward motion along the optical axis: every epipole is the principal
     // point, and a point on the axis images there in all three views.  The
-    // rays are one line, so no point is fixed, and the trilinear variety is
-    // singular there (J has rank < 3).
+    // rays are one line and the trilinear variety is singular there (J has
+    // rank < 3), but the data satisfy every F_pq: their correction is
+    // themselves (whether the point is fixed is the policy's question, and
+    // it says degenerate: edge_geometry_test).  The same for a point on the
+    // line of views 0 and 1 only, which view 2 sees from the side.
     const Eigen::Matrix3d K = intrinsic_matrix(Intrinsics());
-    std::vector<Mat34> P;
-    for (double z : {0.0, 1.0, 2.5})
-        P.push_back(camera_matrix(K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, z)));
-    optri_status_t st;
-    const optri_rig_t rig = make_rig(P, OPTRI_DEFAULT_F0, &st);
-    ck_assert_int_eq(st, OPTRI_OK);
-    double x[3][2];
-    for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector2d e = project(P[k], Eigen::Vector3d(0, 0, 10));
-        x[k][0] = e.x() / rig.f0, x[k][1] = e.y() / rig.f0;
-    }
-    for (int s = 0; s < kSolverCount; ++s) {
-        const optri_options_t opt = options(OPTRI_METHOD_OPTIMAL, kSolvers[s]);
-        double xh[3][2];
-        int it;
-        const optri_status_t got = optri_correct3(rig.T[0], x, &opt, xh, &it);
-        ck_assert_msg(got == OPTRI_DEGENERATE, "%s: %s, not degenerate", solver_name(kSolvers[s]),
-                      optri_status_str(got));
+    for (int side = 0; side < 2; ++side) {
+        std::vector<Mat34> P;
+        for (double z : {0.0, 1.0, 2.5})
+            P.push_back(camera_matrix(K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, z)));
+        if (side)
+            P[2] = look_at_camera(Intrinsics(), Eigen::Vector3d(3, 0, 5), Eigen::Vector3d(0, 0, 10),
+                                  Eigen::Vector3d(0, -1, 0));
+        optri_status_t st;
+        const optri_rig_t rig = make_rig(P, OPTRI_DEFAULT_F0, &st);
+        ck_assert_int_eq(st, OPTRI_OK);
+        double x[3][2];
+        for (int k = 0; k < 3; ++k) {
+            const Eigen::Vector2d e = project(P[k], Eigen::Vector3d(0, 0, 10));
+            x[k][0] = e.x() / rig.f0, x[k][1] = e.y() / rig.f0;
+        }
+        for (int s = 0; s < kSolverCount; ++s) {
+            const optri_options_t opt = options(OPTRI_METHOD_OPTIMAL, kSolvers[s]);
+            double xh[3][2];
+            int it = -1;
+            const optri_status_t got = optri_correct3(rig.T[0], x, &opt, xh, &it);
+            ck_assert_msg(got == OPTRI_OK && it == 0, "%s, side view %d: %s after %d",
+                          solver_name(kSolvers[s]), side, optri_status_str(got), it);
+            for (int k = 0; k < 3; ++k)
+                ck_assert(xh[k][0] == x[k][0] && xh[k][1] == x[k][1]);
+        }
     }
 }
 END_TEST
@@ -171,7 +181,7 @@ int main()
     tcase_add_test(tc, each_solver_reaches_the_optimum_on_the_variety);
     tcase_add_test(tc, noise_free_points_need_no_correction);
     tcase_add_test(tc, the_iteration_cap_is_reported_not_converged);
-    tcase_add_test(tc, a_point_on_the_line_of_the_centres_is_degenerate);
+    tcase_add_test(tc, points_on_the_singular_line_of_the_variety_are_their_own_correction);
     suite_add_tcase(s, tc);
     return run_suite(s);
 }

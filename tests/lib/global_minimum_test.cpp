@@ -29,6 +29,7 @@
 #include "optimality.h"
 #include "optri/optri.h"
 #include "optri_calls.h"
+#include "pencil_oracle.h"
 #include "random.h"
 #include "scenes.h"
 
@@ -98,22 +99,49 @@ void print_tally(const char *label, const Tally &t)
     fflush(stdout);
 }
 
+// Distance from X to the ray of the pixel point u in camera P: the two
+// planes of eq. 40 through that ray, each scaled to a unit normal.
+double distance_to_ray(const Mat34 &P, const Eigen::Vector2d &u, const Eigen::Vector3d &X)
+{
+    double d2 = 0.0;
+    for (int r = 0; r < 2; ++r) {
+        const Eigen::RowVector4d plane = u(r) * P.row(2) - P.row(r);
+        const double s = plane.dot(X.homogeneous()) / plane.head<3>().norm();
+        d2 += s * s;
+    }
+    return std::sqrt(d2);
+}
+
 // Is the returned point what the result claims?  Empty string when it is.
+// err_px2 must be the error of the returned corrected points, and each
+// corrected point the image of X_world: its projection, or -- where X_world
+// sits at that camera's centre to working precision and the projection is
+// rounding divided by a tiny depth -- a point whose ray passes within 1e-10
+// of the scene's size of X_world.  (That is weak next to a centre, where
+// every ray of the camera passes close to X; E, checked against the
+// oracles, is what pins those corrected points down.)
 std::string inconsistency(const Config &c, const optri_result_t &r)
 {
     Eigen::Vector3d X = result_point(r);
     if (!X.allFinite())
         return "X_world is not finite";
     char buf[200];
-    double Erep = reprojection_error(c.P, c.x, X);
-    if (!close(Erep, r.err_px2, kRelConsistency, 1e-9)) {
-        snprintf(buf, sizeof buf, "err_px2 %.12g but X_world reprojects with %.12g", r.err_px2,
-                 Erep);
+    double Ecorr = 0.0;
+    for (size_t k = 0; k < c.P.size(); ++k)
+        Ecorr += (c.x[k] - corrected_point(r, static_cast<int>(k))).squaredNorm();
+    if (!close(Ecorr, r.err_px2, 1e-9, 1e-20)) {
+        snprintf(buf, sizeof buf, "err_px2 %.12g but the corrected points are %.12g px^2 away",
+                 r.err_px2, Ecorr);
         return buf;
     }
+    double scale = 1.0 + X.norm();
+    for (const Mat34 &Pk : c.P)
+        if (!is_affine(Pk))
+            scale = std::max(scale, camera_centre(Pk).norm());
     for (size_t k = 0; k < c.P.size(); ++k) {
-        double d = (corrected_point(r, static_cast<int>(k)) - project(c.P[k], X)).norm();
-        if (!(d <= kPixConsistency)) {
+        const Eigen::Vector2d u = corrected_point(r, static_cast<int>(k));
+        double d = (u - project(c.P[k], X)).norm();
+        if (!(d <= kPixConsistency) && !(distance_to_ray(c.P[k], u, X) <= 1e-10 * scale)) {
             snprintf(buf, sizeof buf, "corrected point %zu is %.3g px from the projection", k, d);
             return buf;
         }
@@ -125,8 +153,8 @@ std::string describe(const Config &c)
 {
     std::string s;
     char buf[160];
-    snprintf(buf, sizeof buf, "sigma %.4g, X_true (%.6g %.6g %.6g), x =", c.sigma, c.X_true(0),
-             c.X_true(1), c.X_true(2));
+    snprintf(buf, sizeof buf, "sigma %.4g, epipole %.3g px, X_true (%.6g %.6g %.6g), x =", c.sigma,
+             c.epipole_px, c.X_true(0), c.X_true(1), c.X_true(2));
     s += buf;
     for (const Eigen::Vector2d &p : c.x) {
         snprintf(buf, sizeof buf, " (%.10g %.10g)", p(0), p(1));
@@ -138,7 +166,7 @@ std::string describe(const Config &c)
 // Compares one optimal result with the oracle and applies the demand.
 // Fails the test with the full case on a violation.
 void check_result(const Config &c, Family family, int index, Demand demand, const OracleResult &o,
-                  const optri_result_t &r, optri_solver_t solver, Tally &t)
+                  double oracle_pix, const optri_result_t &r, optri_solver_t solver, Tally &t)
 {
     ++t.configs;
     t.status_count[optri_status_str(r.status)]++;
@@ -146,7 +174,7 @@ void check_result(const Config &c, Family family, int index, Demand demand, cons
         ++t.multi_minima;
 
     double gap = (r.err_px2 - o.E) / o.E;
-    bool optimal = within_gap(r.err_px2, o.E);
+    bool optimal = within_gap(r.err_px2, o.E, oracle_pix);
     if (r.err_px2 < o.E * (1.0 - kRelGap))
         ++t.optri_lower_count;
 
@@ -163,16 +191,29 @@ void check_result(const Config &c, Family family, int index, Demand demand, cons
                       "%s config %d: status %s (E %.10g, oracle %.10g); %s", name, index,
                       optri_status_str(r.status), r.err_px2, o.E, describe(c).c_str());
         break;
+    case Demand::optimal_or_degenerate:
+        ck_assert_msg(r.status == OPTRI_OK || r.status == OPTRI_BEHIND_CAMERA ||
+                          r.status == OPTRI_DEGENERATE,
+                      "%s config %d: status %s (E %.10g, oracle %.10g); %s", name, index,
+                      optri_status_str(r.status), r.err_px2, o.E, describe(c).c_str());
+        break;
+    case Demand::optimal_and_determined:
+        ck_assert_msg(r.status == OPTRI_OK || r.status == OPTRI_BEHIND_CAMERA ||
+                          r.status == OPTRI_NOT_CONVERGED,
+                      "%s config %d: status %s (E %.10g, oracle %.10g); %s", name, index,
+                      optri_status_str(r.status), r.err_px2, o.E, describe(c).c_str());
+        break;
     case Demand::optimal_unless_flagged:
         break;
     }
     // A status must be true of the point returned.
     Eigen::Vector3d X = result_point(r);
+    const Depths ds = depth_signs(c.P, X);
     if (r.status == OPTRI_OK)
-        ck_assert_msg(depths_agree(c.P, X), "%s config %d: status ok but depth signs disagree",
-                      name, index);
+        ck_assert_msg(!(ds.pos && ds.neg), "%s config %d: status ok but depth signs disagree", name,
+                      index);
     if (r.status == OPTRI_BEHIND_CAMERA && X.allFinite())
-        ck_assert_msg(!depths_agree(c.P, X),
+        ck_assert_msg((ds.pos && ds.neg) || ds.unclear,
                       "%s config %d: behind_camera but all depth signs agree", name, index);
     if (demand == Demand::optimal_unless_flagged && r.status != OPTRI_OK) {
         // Flagged; counted in the tally.
@@ -180,15 +221,20 @@ void check_result(const Config &c, Family family, int index, Demand demand, cons
             ++t.flagged_but_optimal;
         return;
     }
-    t.add(gap, r.err_px2 - o.E, index);
+    // A relative gap means nothing against an optimum of zero (a match on
+    // its epipole); the absolute one still counts.
+    t.add(o.E > kPixExact * kPixExact ? gap : 0.0, r.err_px2 - o.E, index);
     t.iterations.push_back(r.iterations);
     ck_assert_msg(optimal,
                   "%s config %d: optri E %.12g > oracle E %.12g (relative gap %.3g), status %s, "
                   "optri X (%.9g %.9g %.9g), oracle X (%.9g %.9g %.9g); %s",
                   name, index, r.err_px2, o.E, gap, optri_status_str(r.status), r.X_world[0],
                   r.X_world[1], r.X_world[2], o.X(0), o.X(1), o.X(2), describe(c).c_str());
-    ck_assert_msg(why.empty(), "%s config %d (status %s): %s; %s", name, index,
-                  optri_status_str(r.status), why.c_str(), describe(c).c_str());
+    // A degenerate point may be at infinity; its corrected points are still
+    // checked through E above.
+    if (r.status != OPTRI_DEGENERATE || result_point(r).allFinite())
+        ck_assert_msg(why.empty(), "%s config %d (status %s): %s; %s", name, index,
+                      optri_status_str(r.status), why.c_str(), describe(c).c_str());
 }
 
 // Three views: every solver of optri.h, each against the same oracle run.
@@ -207,12 +253,21 @@ void run_family(int n_views, Family family, int count, std::uint64_t seed, Deman
         ck_assert_msg(st == OPTRI_OK, "%s config %d: optri_rig_init -> %s", family_name(family), i,
                       optri_status_str(st));
         OracleResult o = lm_oracle(c.P, c.x);
+        double oracle_pix = 0.0;
+        if (n_views == 2) {
+            // Next to an epipole the optimum is a point at a camera centre
+            // or on the baseline, where starts along the rays reach it only
+            // slowly; the pencil search finds it directly.
+            const PencilResult pr = pencil_oracle(c.P[0], c.P[1], c.x[0], c.x[1]);
+            if (pr.E < o.E)
+                o.E = pr.E, oracle_pix = kPixPencil;
+        }
         for (int s = 0; s < n_solvers; ++s) {
             optri_options_t opt = optri_options_default();
             if (n_views == 3)
                 opt.solver = kSolvers[s];
             optri_result_t r = triangulate(rig, opt, c.x);
-            check_result(c, family, i, demand, o, r, opt.solver, t[s]);
+            check_result(c, family, i, demand, o, oracle_pix, r, opt.solver, t[s]);
         }
     }
     Summary &sum = family == Family::forward_motion ? g_forward[n_views] : g_summary[n_views];
@@ -262,6 +317,45 @@ START_TEST(three_view_optimal_reaches_global_minimum_on_near_degenerate_rigs)
     run_family(3, Family::collinear, 1500, 3003, Demand::optimal, "collinear centres");
     run_family(3, Family::trifocal_plane, 1500, 3004, Demand::optimal, "point near trifocal plane");
     run_family(3, Family::skewed, 1500, 3005, Demand::ok_and_optimal, "skewed intrinsics");
+}
+END_TEST
+
+/* Matches on or next to their epipoles (scenes.h, near_epipole): 1e-12 to
+ * 1e-3 px from the focus of expansion of a forward-motion pair, or next to
+ * the image of the other camera's centre.  Two views: the optimum is a
+ * point on the baseline or at a camera centre.  Three views: a side view
+ * fixes the point on the baseline, which is then no degenerate point; the
+ * trilinear projection, with two views on their mutual epipoles, is at the
+ * variety's singular line there and often does not settle, so the answer
+ * comes from the pair candidates and may say not_converged -- but it must
+ * be the optimum. */
+START_TEST(two_view_optimal_reaches_global_minimum_next_to_an_epipole)
+{
+    run_family(2, Family::near_epipole, 1500, 2010, Demand::optimal_or_degenerate,
+               "next to an epipole");
+}
+END_TEST
+
+START_TEST(three_view_optimal_reaches_global_minimum_next_to_an_epipole)
+{
+    run_family(3, Family::near_epipole, 1000, 3010, Demand::optimal_and_determined,
+               "next to an epipole");
+}
+END_TEST
+
+/* Affine cameras (last row 0 0 0 d) have no depth sign; rigs of them alone
+ * and rigs that mix them with perspective cameras are ordinary rigs. */
+START_TEST(two_view_optimal_reaches_global_minimum_on_affine_and_mixed_rigs)
+{
+    run_family(2, Family::affine, 1000, 2011, Demand::ok_and_optimal, "affine");
+    run_family(2, Family::mixed, 1000, 2012, Demand::ok_and_optimal, "affine and perspective");
+}
+END_TEST
+
+START_TEST(three_view_optimal_reaches_global_minimum_on_affine_and_mixed_rigs)
+{
+    run_family(3, Family::affine, 1000, 3011, Demand::ok_and_optimal, "affine");
+    run_family(3, Family::mixed, 1000, 3012, Demand::ok_and_optimal, "affine and perspective");
 }
 END_TEST
 
@@ -403,6 +497,10 @@ int main(void)
     tcase_add_test(tc, three_view_optimal_reaches_global_minimum_on_generic_rigs);
     tcase_add_test(tc, three_view_optimal_reaches_global_minimum_on_near_degenerate_rigs);
     tcase_add_test(tc, three_view_forward_motion_is_optimal_or_flagged);
+    tcase_add_test(tc, two_view_optimal_reaches_global_minimum_next_to_an_epipole);
+    tcase_add_test(tc, three_view_optimal_reaches_global_minimum_next_to_an_epipole);
+    tcase_add_test(tc, two_view_optimal_reaches_global_minimum_on_affine_and_mixed_rigs);
+    tcase_add_test(tc, three_view_optimal_reaches_global_minimum_on_affine_and_mixed_rigs);
     suite_add_tcase(s, tc);
     int rc = run_suite(s);
     const char *fork = std::getenv("CK_FORK");

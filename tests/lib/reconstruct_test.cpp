@@ -31,6 +31,13 @@ void arrays(const std::vector<Mat34> &P, const Points2 &x, double Pa[][3][4], do
     to_array(x, xa);
 }
 
+// The unit homogeneous centre of P (Eigen's SVD), as optri_intersect2()
+// takes it.
+Eigen::Vector4d centre(const Mat34 &P)
+{
+    return camera_centre_h(P);
+}
+
 Eigen::Vector4d vec(const double Xh[4])
 {
     return Eigen::Vector4d(Xh[0], Xh[1], Xh[2], Xh[3]);
@@ -101,7 +108,7 @@ START_TEST(two_consistent_rays_meet_where_the_closed_form_says)
         const Points2 x = project_all(c.P, c.X_true); // consistent: noise-free
         double P[2][3][4], xa[2][2], Xh[4];
         arrays(c.P, x, P, xa);
-        const double cond = optri_intersect2(P[0], P[1], xa[0], xa[1], Xh);
+        const double cond = optri_intersect2(P[0], centre(c.P[0]).data(), P[1], xa[0], xa[1], Xh);
         ck_assert_msg(cond > 0.0 && cond <= 1.0 + 1e-12, "trial %d: conditioning %g", t, cond);
         ck_assert_msg(std::fabs(vec(Xh).norm() - 1.0) < 1e-14 && Xh[3] >= 0.0, "not unit, w >= 0");
         const Eigen::Vector3d X = vec(Xh).head<3>() / Xh[3];
@@ -114,8 +121,73 @@ START_TEST(two_consistent_rays_meet_where_the_closed_form_says)
     const Config c = random_config(rng, 2, Family::generic);
     double P[2][3][4], xa[2][2], Xh[4];
     arrays({c.P[0], c.P[0]}, {c.x[0], c.x[0]}, P, xa);
-    const double cond = optri_intersect2(P[0], P[1], xa[0], xa[1], Xh);
+    const double cond = optri_intersect2(P[0], centre(c.P[0]).data(), P[1], xa[0], xa[1], Xh);
     ck_assert_msg(cond < 1e-7, "one ray twice: conditioning %g", cond);
+}
+END_TEST
+
+/* Two rays at an angle of 1e-2 .. 1e-9 rad: the point is found on ray 0 to
+ * rounding whatever the angle (its projection into view 0 is the
+ * observation), and the conditioning returned is that angle's sine. */
+START_TEST(intersection_stays_on_ray_0_however_narrow_the_angle)
+{
+    Rng rng(105);
+    for (int t = 0; t < 400; ++t) {
+        Intrinsics in;
+        const Eigen::Vector3d C0 = rng.in_cube(1.0), w = rng.unit_vector();
+        const Eigen::Vector3d up = w.unitOrthogonal(), side = up.cross(w);
+        const double angle = std::pow(10.0, -2.0 - 7.0 * rng.uniform());
+        const Eigen::Vector3d X = C0 + rng.uniform(2.0, 10.0) * w;
+        // Camera 1 sees X at the given angle to camera 0's ray.
+        const double r = (X - C0).norm();
+        const Eigen::Vector3d C1 = X - r * (std::cos(angle) * w + std::sin(angle) * side);
+        const std::vector<Mat34> P = {look_at_camera(in, C0, X, up), look_at_camera(in, C1, X, up)};
+        const Points2 x = project_all(P, X);
+        double Pa[2][3][4], xa[2][2], Xh[4];
+        arrays(P, x, Pa, xa);
+        const Eigen::Vector4d c0 = centre(P[0]);
+        const double cond = optri_intersect2(Pa[0], c0.data(), Pa[1], xa[0], xa[1], Xh);
+        ck_assert_msg(cond > 0.3 * angle && cond < 3.0 * angle, "trial %d: sine %g, angle %g", t,
+                      cond, angle);
+        double u[2];
+        optri_project(Pa[0], Xh, u);
+        ck_assert_msg(std::hypot(u[0] - xa[0][0], u[1] - xa[0][1]) < 1e-12,
+                      "trial %d (angle %g): %g off ray 0", t, angle,
+                      std::hypot(u[0] - xa[0][0], u[1] - xa[0][1]));
+    }
+}
+END_TEST
+
+/* A point at a camera's centre, or seen by an affine camera, gets no depth
+ * vote from it; the other cameras still vote. */
+START_TEST(cheirality_leaves_out_affine_cameras_and_the_camera_at_whose_centre_the_point_is)
+{
+    const Eigen::Matrix3d K = intrinsic_matrix(Intrinsics());
+    std::vector<Mat34> P;
+    for (double z : {0.0, 1.0, 2.0})
+        P.push_back(camera_matrix(K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, z)));
+    double Pa[3][3][4];
+    to_array(P, Pa);
+    const double sign[3] = {1.0, 1.0, 1.0};
+    // At camera 1's centre: camera 0 says in front, camera 2 behind.
+    double at1[4] = {0.0, 0.0, 1.0, 1.0};
+    ck_assert_int_eq(optri_cheirality(3, Pa, sign, at1), OPTRI_BEHIND_CAMERA);
+    ck_assert_int_eq(optri_cheirality(2, Pa, sign, at1), OPTRI_OK); // only camera 0 votes
+    // Within 1e-13 of it: the same; 1e-6 from it: camera 1 votes again.
+    double near1[4] = {1e-13, 0.0, 1.0, 1.0}, off1[4] = {0.0, 0.0, 1.0 - 1e-6, 1.0};
+    ck_assert_int_eq(optri_cheirality(2, Pa, sign, near1), OPTRI_OK);
+    ck_assert_int_eq(optri_cheirality(2, Pa, sign, off1), OPTRI_BEHIND_CAMERA);
+    // An affine camera 1 (no depth sign) between the other two.
+    double A[3][3][4];
+    to_array(P, A);
+    for (int c = 0; c < 4; ++c)
+        A[1][2][c] = c == 3 ? 1.0 : 0.0;
+    const double asign[3] = {1.0, 0.0, 1.0};
+    double X[4] = {0.1, 0.2, 5.0, 1.0}, between[4] = {0.1, 0.2, 1.5, 1.0};
+    ck_assert_int_eq(optri_cheirality(3, A, asign, X), OPTRI_OK);
+    ck_assert_int_eq(optri_cheirality(3, A, asign, between), OPTRI_BEHIND_CAMERA);
+    const double only_affine[1] = {0.0};
+    ck_assert_int_eq(optri_cheirality(1, A + 1, only_affine, X), OPTRI_OK);
 }
 END_TEST
 
@@ -206,6 +278,9 @@ int main()
     tcase_add_test(tc, dlt_with_normalised_rows_is_the_svd_solution_and_without_is_opencvs);
     tcase_add_test(tc, dlt_of_one_ray_twice_is_degenerate);
     tcase_add_test(tc, two_consistent_rays_meet_where_the_closed_form_says);
+    tcase_add_test(tc, intersection_stays_on_ray_0_however_narrow_the_angle);
+    tcase_add_test(
+        tc, cheirality_leaves_out_affine_cameras_and_the_camera_at_whose_centre_the_point_is);
     tcase_add_test(tc, projection_and_error_match_eigen);
     tcase_add_test(tc, polish_reaches_the_least_squares_point_and_never_makes_it_worse);
     tcase_add_test(tc, cheirality_asks_that_every_depth_sign_agree);

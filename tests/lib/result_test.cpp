@@ -52,7 +52,7 @@ optri_result_t finish(const optri_rig_t &rig, const Points2 &x, const Eigen::Vec
     optri_result_t r;
     optri_result_fill_nan(&r, OPTRI_OK, rig.n_views);
     optri_point_t pt;
-    optri_point_finish(&rig, &trk, Xa, st, &pt, r.x_corr_pix);
+    optri_point_finish(&rig, &trk, Xa, NULL, st, &pt, r.x_corr_pix);
     optri_result_from_point(&pt, &r);
     return r;
 }

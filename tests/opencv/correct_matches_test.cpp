@@ -243,6 +243,83 @@ START_TEST(an_f_of_rank_three_is_used_through_its_nearest_rank_two_matrix)
 }
 END_TEST
 
+/* The epipoles of F (x2^T F x1 = 0) by OpenCV's SVD: e1 in image 1 (F e1 = 0)
+ * and e2 in image 2 (e2^T F = 0). */
+void epipoles(const cv::Mat &F, cv::Vec2d &e1, cv::Vec2d &e2)
+{
+    cv::Mat w, u, vt;
+    cv::SVD::compute(F, w, u, vt, cv::SVD::FULL_UV);
+    const cv::Mat r = vt.row(2), l = u.col(2);
+    e1 = cv::Vec2d(r.at<double>(0) / r.at<double>(2), r.at<double>(1) / r.at<double>(2));
+    e2 = cv::Vec2d(l.at<double>(0) / l.at<double>(2), l.at<double>(1) / l.at<double>(2));
+}
+
+/* A match with a point on its epipole already satisfies x2^T F x1 = 0, so
+ * its optimal correction is the match itself (E = 0): what cv::correctMatches
+ * returns, and what optri used to miss by up to 50 px (E 2500 px^2 on a
+ * forward-motion pair with a feature at the focus of expansion) or answer
+ * with NaN (both points on their epipoles).  F from the cameras, and from
+ * cv::findFundamentalMat on their exact matches. */
+START_TEST(a_match_on_its_epipole_comes_back_unchanged)
+{
+    Rng rng(6);
+    double worst_cv = 0.0;
+    for (int rig = 0; rig < 40; rig++) {
+        // Forward motion (epipoles in the image) and converging pairs.
+        Matches m = random_matches(rng, 30, 0.0, false);
+        if (rig % 2 == 0) {
+            Intrinsics in;
+            const Eigen::Vector3d C0 = rng.in_cube(1.0), w = rng.unit_vector();
+            const Eigen::Vector3d C1 = C0 + rng.uniform(0.3, 2.0) * w, up = w.unitOrthogonal();
+            m.P = {look_at_camera(in, C0, C0 + 10.0 * w, up),
+                   look_at_camera(in, C1, C1 + 10.0 * w, up)};
+            cv::eigen2cv(Eigen::Matrix3d(fundamental_matrix(m.P[0], m.P[1]).transpose()), m.F);
+        }
+        cv::Mat F = m.F;
+        if (rig % 4 == 1) {
+            // The 8-point estimate from 30 exact matches (of points spread
+            // through space: their images are exact whatever the depths).
+            std::vector<cv::Point2d> a, b;
+            for (int i = 0; i < 30; i++) {
+                const Points2 x = project_all(m.P, 10.0 * rng.in_cube(1.0));
+                a.emplace_back(x[0](0), x[0](1));
+                b.emplace_back(x[1](0), x[1](1));
+            }
+            F = cv::findFundamentalMat(a, b, cv::FM_8POINT);
+            ck_assert_msg(F.rows == 3 && F.cols == 3, "rig %d: no F", rig);
+        }
+        cv::Vec2d e1, e2;
+        epipoles(F, e1, e2);
+        for (int which = 0; which < 3; which++) {
+            // Point 1 on its epipole, point 2 on its epipole, or both.
+            cv::Mat p1(1, 10, CV_64FC2), p2(1, 10, CV_64FC2);
+            for (int i = 0; i < 10; i++) {
+                const cv::Vec2d r1(rng.uniform(0.0, 1000.0), rng.uniform(0.0, 1000.0));
+                const cv::Vec2d r2(rng.uniform(0.0, 1000.0), rng.uniform(0.0, 1000.0));
+                p1.at<cv::Vec2d>(i) = which != 1 ? e1 : r1;
+                p2.at<cv::Vec2d>(i) = which != 0 ? e2 : r2;
+            }
+            cv::Mat o1, o2, c1, c2;
+            optri::correctMatches(F, p1, p2, o1, o2);
+            cv::correctMatches(F, p1, p2, c1, c2);
+            for (int i = 0; i < 10; i++) {
+                const double d = std::fmax(cv::norm(o1.at<cv::Vec2d>(i) - p1.at<cv::Vec2d>(i)),
+                                           cv::norm(o2.at<cv::Vec2d>(i) - p2.at<cv::Vec2d>(i)));
+                ck_assert_msg(d <= 1e-9, "rig %d (%s), case %d, match %d: moved %.3g px", rig,
+                              rig % 4 == 1 ? "8-point F" : "camera F", which, i, d);
+                const double dc = std::fmax(cv::norm(c1.at<cv::Vec2d>(i) - p1.at<cv::Vec2d>(i)),
+                                            cv::norm(c2.at<cv::Vec2d>(i) - p2.at<cv::Vec2d>(i)));
+                if (std::isfinite(dc))
+                    worst_cv = std::fmax(worst_cv, dc);
+            }
+        }
+    }
+    std::printf("matches on their epipoles: optri returns them unchanged (<= 1e-9 px); "
+                "cv::correctMatches moves them by up to %.3g px where it answers\n",
+                worst_cv);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("opencv.correct_matches");
@@ -252,6 +329,7 @@ int main(void)
     tcase_add_test(tc, keeps_the_size_and_type_of_its_inputs);
     tcase_add_test(tc, the_scale_and_sign_of_f_do_not_matter);
     tcase_add_test(tc, an_f_of_rank_three_is_used_through_its_nearest_rank_two_matrix);
+    tcase_add_test(tc, a_match_on_its_epipole_comes_back_unchanged);
     suite_add_tcase(s, tc);
     return run_suite(s);
 }

@@ -176,3 +176,57 @@ def test_a_nan_match_gives_nan_and_leaves_the_others_alone(rng):
     keep = [0, 1, 3, 4, 5]
     np.testing.assert_array_equal(n1[0, keep], ref1[0, keep])
     np.testing.assert_array_equal(n2[0, keep], ref2[0, keep])
+
+
+def _epipoles(F):
+    """(e1, e2): F e1 = 0 in image 1 and e2^T F = 0 in image 2, by numpy's SVD."""
+    u, _, vt = np.linalg.svd(F)
+    return vt[2, :2] / vt[2, 2], u[:2, 2] / u[2, 2]
+
+
+# "convergent" and "rectified" have an epipole at infinity: no match is on it.
+@pytest.mark.parametrize("geometry", ["forward", "general"])
+@pytest.mark.parametrize("estimated", [False, True])
+def test_a_match_on_its_epipole_is_returned_unchanged(geometry, estimated, rng):
+    # x2^T F x1 = 0 holds for any x2 when x1 is on its epipole (and the other
+    # way round): the optimal correction is the input itself, E = 0.  optri
+    # used to move the other point (E of 4 .. 2500 px^2) and to give NaN with
+    # both points on their epipoles.  F from the cameras, or estimated by
+    # cv2.findFundamentalMat from exact matches.
+    P1, P2, draw = two_view_rig(geometry, rng)
+    F = fundamental_cv(P1, P2)
+    if estimated:
+        X = draw(40)
+        F, _ = cv2.findFundamentalMat(project(P1, X), project(P2, X), cv2.FM_8POINT)
+    e1, e2 = _epipoles(F)
+    assert np.abs(np.concatenate([e1, e2])).max() < 1e5, (e1, e2)
+    n = 20
+    free1 = rng.uniform(0, 1000, (n, 2))
+    free2 = rng.uniform(0, 1000, (n, 2))
+    for a, b in [(np.tile(e1, (n, 1)), free2), (free1, np.tile(e2, (n, 1))),
+                 (np.tile(e1, (n, 1)), np.tile(e2, (n, 1)))]:
+        n1, n2 = optri.correctMatches(F, a.reshape(1, -1, 2), b.reshape(1, -1, 2))
+        assert np.isfinite(n1).all() and np.isfinite(n2).all()
+        np.testing.assert_allclose(n1.reshape(-1, 2), a, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(n2.reshape(-1, 2), b, rtol=0, atol=1e-9)
+
+
+def test_a_match_next_to_its_epipole_moves_only_its_own_point(rng):
+    # Within d px of the epipole the optimum moves that point by at most d
+    # (plus the 1e-10 px or so to which an F and its epipole agree when they
+    # are computed in different ways), and the other one by about
+    # d^2 / (its distance to its epipole): it used to move the other one by
+    # pixels within 1e-9 px of the epipole.
+    P1, P2, _ = two_view_rig("forward", rng)
+    F = fundamental_cv(P1, P2)
+    e1, e2 = _epipoles(F)
+    for d in 10.0 ** np.arange(-12, -2):
+        ang = rng.uniform(0, 2 * np.pi, 20)
+        a = e1 + d * np.stack([np.cos(ang), np.sin(ang)], axis=1)
+        b = rng.uniform(0, 1000, (20, 2))
+        n1, n2 = optri.correctMatches(F, a.reshape(1, -1, 2), b.reshape(1, -1, 2))
+        moved1 = np.linalg.norm(n1.reshape(-1, 2) - a, axis=1)
+        moved2 = np.linalg.norm(n2.reshape(-1, 2) - b, axis=1)
+        u2 = np.linalg.norm(b - e2, axis=1)
+        assert (moved1 <= d + 1e-9).all(), (d, moved1.max())
+        assert (moved2 <= 10 * d * d / u2 + 3e-12).all(), (d, moved2.max())

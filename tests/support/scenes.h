@@ -47,17 +47,17 @@ Points2 noisy_projections(Rng &rng, const std::vector<Mat34> &P, const Eigen::Ve
 
 /* Kinds of random rig. */
 enum class Family {
-    generic,        // cameras 3..8 units from a unit-size scene, converging
-    short_baseline, // centres within 0.3 .. 3 % of the viewing distance
-    collinear,      // centres on one line, sideways to the viewing direction
-    trifocal_plane, // the point within 1e-4 .. 1e-2 of the plane of the centres
-    skewed,         // strong skew, aspect 0.5 .. 2, off-centre principal point
-    forward_motion, // centres on one line, point within 1 degree of it
-    identical_pair, // a generic rig whose camera 1 is an exact copy of camera 0
+    generic,         // cameras 3..8 units from a unit-size scene, converging
+    short_baseline,  // centres within 0.3 .. 3 % of the viewing distance
+    collinear,       // centres on one line, sideways to the viewing direction
+    trifocal_plane,  // the point within 1e-4 .. 1e-2 of the plane of the centres
+    skewed,          // strong skew, aspect 0.5 .. 2, off-centre principal point
+    forward_motion,  // centres on one line, point within 1 degree of it
+    identical_pair,  // a generic rig whose camera 1 is an exact copy of camera 0
     nearly_parallel, // parallel optical axes, centres within b, the point 20..200 b away
-    near_epipole,   // observations 1e-12 .. 1e-3 px from an epipole (see below)
-    affine,         // every camera affine (weak perspective, last row 0 0 0 d)
-    mixed           // affine and perspective cameras, at least one of each
+    near_epipole,    // observations 1e-12 .. 1e-3 px from an epipole (see below)
+    affine,          // every camera affine (weak perspective, last row 0 0 0 d)
+    mixed            // affine and perspective cameras, at least one of each
 };
 
 const char *family_name(Family f);

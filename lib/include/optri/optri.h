@@ -172,6 +172,17 @@ OPTRI_API const char *optri_option_name(optri_option_t field);
  * with its name, e.g. "must be finite and >= 0"; "" for NONE. */
 OPTRI_API const char *optri_option_rule(optri_option_t field);
 
+/* What the two-view correction needs of a pair's F beyond F itself: the
+ * singular basis of its top-left 2x2 block A = U diag(s1, r s1) V^T, and
+ * the epipoles, around which the constraint is (x0 - e0)^T A (x1 - e1)
+ * (lib/src/correct2.c).  Part of the rig; read-only. */
+typedef struct optri_f_basis {
+    double U[2][2], V[2][2];
+    double s1, r;
+    double e0[2], e1[2]; /* f0-scaled epipoles of the two views ...      */
+    int finite;          /* ... valid when non-zero (not at infinity)     */
+} optri_f_basis_t;
+
 /* The per-camera-set work, computed once by optri_rig_init().  Treat the
  * fields as read-only; they are public only so that a rig can live on the
  * stack or inside another struct. */
@@ -189,6 +200,8 @@ typedef struct optri_rig {
      * F[optri_pair_index(i, j)]: x_i^T F x_j = 0 for f0-scaled points, unit
      * Frobenius norm; zero for a pair whose centres coincide. */
     double F[OPTRI_MAX_PAIRS][3][3];
+    /* The singular basis of each F, for its two-view correction. */
+    optri_f_basis_t F_basis[OPTRI_MAX_PAIRS];
     /* Normalised trifocal tensors T[t][i][j][k] = T_i^{jk} of the
      * consecutive views t, t+1, t+2 (eq. 43), unit Frobenius norm: the
      * three-view correction uses T[0], the paper's n-view one all n - 2.
@@ -302,7 +315,10 @@ typedef struct optri_result {
      * w = 0 exactly and the direction that lies in front of camera 0;
      * X_world is then not finite. */
     double X_h[4];
-    /* Corrected pixel points: the projections of X_world, one per view.   */
+    /* Corrected pixel points, one per view: the projections of X_world --
+     * where X_world sits at a camera's centre (a match on an epipole puts
+     * it there), the limit of the projections, which is the exact
+     * correction; where it is not determined, the exact correction. */
     double x_corr_pix[OPTRI_MAX_VIEWS][2];
     double err_px2; /* sum_k ||x_k - x_corr_k||^2, pixels^2           */
     int iterations; /* correction iterations (0 for linear)            */
@@ -332,9 +348,15 @@ typedef struct optri_result {
  *   OPTRI_NOT_CONVERGED  correction hit max_iterations or oscillated, or a
  *                        candidate beat the correction's answer: res holds
  *                        the best consistent point found;
- *   OPTRI_BEHIND_CAMERA  depth signs disagree across the observed views;
- *   OPTRI_DEGENERATE     coincident centres, parallel rays, or the point is
- *                        at infinity (X_world not finite);
+ *   OPTRI_BEHIND_CAMERA  depth signs disagree across the observed views
+ *                        (affine cameras, and a camera at whose centre the
+ *                        point sits, have none);
+ *   OPTRI_DEGENERATE     the data do not determine the point: coincident
+ *                        centres, parallel rays or a point at infinity
+ *                        (X_world not finite), every ray on one line (both
+ *                        matches on their epipoles; a point on the line of
+ *                        all the centres) -- X_world is then one point of
+ *                        that line, the corrected points still optimal;
  *   OPTRI_ERR_NULL, OPTRI_ERR_NONFINITE (a coordinate is Inf, or one of a
  *   pair is NaN), OPTRI_ERR_SIZE (fewer than two views observed),
  *   OPTRI_ERR_OPTION (optri_options_check() names the field),

@@ -41,9 +41,9 @@ typedef enum optri_status {
     OPTRI_NOT_CONVERGED = 1, /* iteration cap reached or oscillation detected  */
     OPTRI_BEHIND_CAMERA = 2, /* the point is in front of some cameras and
                                 behind others (depth signs disagree)           */
-    OPTRI_DEGENERATE = 3     /* the geometry does not fix the point: parallel
+    OPTRI_DEGENERATE = 3     /* the data do not determine the point: parallel
                                 rays, coincident camera centres, a point at
-                                infinity                                       */
+                                infinity, every ray on one line              */
 } optri_status_t;
 
 /* A short lower-case name for s, e.g. "ok", "not_converged", "bad_input"
