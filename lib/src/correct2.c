@@ -305,6 +305,28 @@ void optri_f_basis(const double F[3][3], const double e0[3], const double e1[3],
     const double A[2][2] = {{F[0][0], F[0][1]}, {F[1][0], F[1][1]}};
     double s[2];
     svd2(A, basis->U, s, basis->V);
+    /* kappa = s1 / s2 of F (unit Frobenius norm, rank 2): the epipoles
+     * agree with F's null vectors to about eps kappa, not eps (measured on
+     * short baselines: 1e-13).  s1 s2 is the norm of F's adjugate, whose
+     * columns are the cross products of F's rows; the largest of them is
+     * within sqrt(3) of it, and so is kappa. */
+    {
+        double p = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            const double *a = F[i], *b = F[(i + 1) % 3];
+            const double x[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                                 a[0] * b[1] - a[1] * b[0]};
+            p = fmax(p, sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]));
+        }
+        double ff = 0.0;
+        for (int i = 0; i < 9; ++i)
+            ff += F[i / 3][i % 3] * F[i / 3][i % 3];
+        /* s1^2 + s2^2 = ff, s1 s2 = p: s2^2 = (ff - sqrt(ff^2 - 4 p^2)) / 2,
+         * formed without cancellation. */
+        const double disc = sqrt(fmax(0.0, ff * ff - 4.0 * p * p));
+        const double s2sq = 2.0 * p * p / (ff + disc), s1sq = ff - s2sq;
+        basis->kappa = s2sq > 0.0 ? sqrt(s1sq / s2sq) : 1.0 / DBL_EPSILON;
+    }
     basis->s1 = s[0];
     basis->r = s[0] > 0.0 ? s[1] / s[0] : 0.0;
     double h0[3], h1[3];
@@ -350,7 +372,7 @@ optri_status_t optri_correct2(const double F[3][3], const optri_f_basis_t *basis
      * terms are as small as u and v.  The two agree to the rounding of F
      * and of the epipoles (~1e-14 of |x0| |F| |x1| for short baselines);
      * F's form is kept unless the other's terms are 16 times smaller, i.e.
-     * next to the epipoles, where only it is exact. */
+     * next to the epipoles, where only it is exact (or see below). */
     const double a[3] = {x[0][0], x[0][1], 1.0}, c3[3] = {x[1][0], x[1][1], 1.0};
     double g0 = 0.0, gabs = 0.0, bu[2], bv[2];
     {
@@ -369,13 +391,26 @@ optri_status_t optri_correct2(const double F[3][3], const optri_f_basis_t *basis
         const double u[2] = {x[0][0] - basis->e0[0], x[0][1] - basis->e0[1]};
         const double v[2] = {x[1][0] - basis->e1[0], x[1][1] - basis->e1[1]};
         /* The terms, and the rounding of the epipoles carried into u and v
-         * (eps |e| each), bounded alike. */
+         * (eps kappa |e| each), bounded alike. */
         double cabs = 0.0;
         for (int i = 0; i < 2; ++i)
             for (int j = 0; j < 2; ++j)
-                cabs += fabs(F[i][j]) * (fabs(u[i]) * fabs(v[j]) + fabs(basis->e0[i]) * fabs(v[j]) +
-                                         fabs(u[i]) * fabs(basis->e1[j]));
-        if (16.0 * cabs < gabs) {
+                cabs += fabs(F[i][j]) * (fabs(u[i]) * fabs(v[j]) +
+                                         basis->kappa * (fabs(basis->e0[i]) * fabs(v[j]) +
+                                                         fabs(u[i]) * fabs(basis->e1[j])));
+        /* Also where one point is within 1e-6 of the image scale of its
+         * epipole (6e-4 px at f0 = 600) and this form's bound is the
+         * smaller, even if not 16 times: there F's form has cancelled more
+         * than six of its digits, and it would call a match 1e-11 px from
+         * its epipole "on the constraint" (measured: E 3e-27 for 1e-22
+         * px^2; 4e-12 px off the constraint at 8e-5 px).  Elsewhere the
+         * epipoles' own error (~50 eps in u^T A v, measured on generic
+         * pairs) makes this form the worse one. */
+        const double nu = fabs(u[0]) + fabs(u[1]), nv = fabs(v[0]) + fabs(v[1]);
+        const double ne0 = 1.0 + fabs(basis->e0[0]) + fabs(basis->e0[1]);
+        const double ne1 = 1.0 + fabs(basis->e1[0]) + fabs(basis->e1[1]);
+        const int beside = nu <= 1e-6 * ne0 || nv <= 1e-6 * ne1;
+        if (16.0 * cabs < gabs || (beside && cabs < gabs)) {
             const double Av[2] = {F[0][0] * v[0] + F[0][1] * v[1], F[1][0] * v[0] + F[1][1] * v[1]};
             const double Atu[2] = {F[0][0] * u[0] + F[1][0] * u[1],
                                    F[0][1] * u[0] + F[1][1] * u[1]};

@@ -179,6 +179,7 @@ OPTRI_API const char *optri_option_rule(optri_option_t field);
 typedef struct optri_f_basis {
     double U[2][2], V[2][2];
     double s1, r;
+    double kappa;        /* condition s1 / s2 of F itself (>= 1)        */
     double e0[2], e1[2]; /* f0-scaled epipoles of the two views ...      */
     int finite;          /* ... valid when non-zero (not at infinity)     */
 } optri_f_basis_t;
