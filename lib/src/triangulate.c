@@ -87,27 +87,37 @@ static double point_from_corrected(const optri_track_t *trk, const double xh[][2
     return E;
 }
 
-/* How well the rays of the point Xh's corrected points fix it: the best
- * pair's intersection conditioning (UNDETERMINED_RAYS).  A view whose
- * centre Xh is at contributes the ray of its observation; two views from
- * one centre fix nothing (their rays meet at the centre, wherever X is). */
+/* How well the rays of the point Xh's corrected points fix it, for the one
+ * question asked of it, cond > UNDETERMINED_RAYS: the conditioning of the
+ * first pair of rays above that (so that a point the first pair fixes
+ * costs two projections and one intersection, not the n (n - 1) / 2 of
+ * every pair), else the best pair's.  A view whose centre Xh is at
+ * contributes the ray of its observation; two views from one centre fix
+ * nothing (their rays meet at the centre, wherever X is). */
 static double rays_cond(const optri_rig_t *rig, const optri_track_t *trk, const double Xh[4])
 {
     const int n = trk->n;
     double u[OPTRI_MAX_VIEWS][2], Xc[4], best = 0.0;
-    for (int k = 0; k < n; ++k) {
-        if (optri_at_centre(trk->P[k], Xh))
-            u[k][0] = trk->xn[k][0], u[k][1] = trk->xn[k][1];
-        else
-            optri_project(trk->P[k], Xh, u[k]);
-    }
+    int have[OPTRI_MAX_VIEWS] = {0};
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {
             if (rig->centre_of[trk->idx[i]] == rig->centre_of[trk->idx[j]])
                 continue;
+            for (int m = 0; m < 2; ++m) {
+                const int k = m == 0 ? i : j;
+                if (have[k])
+                    continue;
+                if (optri_at_centre(trk->P[k], Xh))
+                    u[k][0] = trk->xn[k][0], u[k][1] = trk->xn[k][1];
+                else
+                    optri_project(trk->P[k], Xh, u[k]);
+                have[k] = 1;
+            }
             const double c = optri_intersect2(trk->P[i], trk->C[i], trk->P[j], u[i], u[j], Xc);
             if (c > best)
                 best = c;
+            if (best > UNDETERMINED_RAYS)
+                return best;
         }
     return best;
 }
