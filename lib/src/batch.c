@@ -154,8 +154,44 @@ static optri_status_t run(job_t *job)
     return OPTRI_OK;
 }
 
-/* Both forms: check the arguments (nothing is written on a caller error),
- * then run. */
+/* A rig optri_rig_init() refused: every result NaN, with its error. */
+static void fill_refused(const job_t *j)
+{
+    const optri_rig_t *rig = j->rig;
+    const int nv = rig->n_views >= 2 && rig->n_views <= OPTRI_MAX_VIEWS ? rig->n_views : 0;
+    const optri_points_out_t *o = j->out;
+    for (size_t i = 0; i < j->n; ++i) {
+        if (j->res) {
+            optri_result_fill_nan(&j->res[i], rig->failed, 0);
+            continue;
+        }
+        optri_point_t pt;
+        optri_point_fill_nan(&pt, rig->failed, nv,
+                             o->x_corr_pix ? o->x_corr_pix + i * (size_t)nv : NULL);
+        if (o->X_world)
+            o->X_world[i][0] = o->X_world[i][1] = o->X_world[i][2] = NAN;
+        if (o->err_px2)
+            o->err_px2[i] = NAN;
+        if (o->status)
+            o->status[i] = pt.status;
+        if (o->iterations)
+            o->iterations[i] = 0;
+        if (o->X_h)
+            for (int c = 0; c < 4; ++c)
+                o->X_h[i][c] = NAN;
+        if (o->views)
+            o->views[i] = 0;
+        if (o->covariance)
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 3; ++c)
+                    o->covariance[i][r][c] = NAN;
+        if (o->sigma_px)
+            o->sigma_px[i] = NAN;
+    }
+}
+
+/* Both forms: check the arguments (nothing is written on a caller error,
+ * except that a refused rig's results are NaN), then run. */
 static optri_status_t start(const optri_rig_t *rig, const optri_options_t *opt, size_t n,
                             const double x_pix[][2], const uint32_t *mask, optri_result_t *res,
                             const optri_points_out_t *out)
@@ -168,10 +204,12 @@ static optri_status_t start(const optri_rig_t *rig, const optri_options_t *opt, 
     job_t job;
     /* A degenerate rig is served: every point says so in its status. */
     job.support = optri_rig_supports(rig, opt->method);
-    if (job.support < 0)
-        return job.support;
     job.rig = rig, job.opt = opt, job.x_pix = x_pix, job.mask = mask;
     job.res = res, job.out = out, job.n = n;
+    if (job.support < 0 && rig->failed < 0)
+        fill_refused(&job);
+    if (job.support < 0)
+        return job.support;
     return run(&job);
 }
 

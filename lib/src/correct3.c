@@ -184,17 +184,52 @@ static void residual4(const double T[3][3][3], const double a[3], const double b
  * the sigma_3 of any point that the constraints fix. */
 #define JACOBIAN_RANK_ULPS 1e3
 
-/* The scale of J at the points a, b, c: each entry is T (unit norm)
- * contracted with two of the three homogeneous points and a unit vector, so
- * |a| |b| |c| bounds it (every |x| >= 1, the third coordinate being 1).
- * Against it, and not only against sigma_1, a J that is all rounding --
- * every point on its epipoles, on the line of three collinear centres,
- * where the trilinear constraints vanish identically -- is seen for what
- * it is: its singular values are noise of any ratio. */
-static double jacobian_scale(const double a[3], const double b[3], const double c[3])
+/* A bound of |F_pq(M, y, z)| term by term, for M >= 0 entrywise (the
+ * absolute values of the contracted tensor). */
+static double pq_bound(const double M[3][3], const double y[3], const double z[3], int p, int q)
 {
-    return sqrt((a[0] * a[0] + a[1] * a[1] + 1.0) * (b[0] * b[0] + b[1] * b[1] + 1.0) *
-                (c[0] * c[0] + c[1] * c[1] + 1.0));
+    const int p1 = (p + 1) % 3, p2 = (p + 2) % 3, q1 = (q + 1) % 3, q2 = (q + 2) % 3;
+    return M[p1][q1] * fabs(y[p2] * z[q2]) + M[p2][q1] * fabs(y[p1] * z[q2]) +
+           M[p1][q2] * fabs(y[p2] * z[q1]) + M[p2][q2] * fabs(y[p1] * z[q1]);
+}
+
+/* |T| contracted with |a| over the first index. */
+static void contract_abs(const double T[3][3][3], const double a[3], double Aabs[3][3])
+{
+    for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k)
+            Aabs[j][k] =
+                fabs(a[0] * T[0][j][k]) + fabs(a[1] * T[1][j][k]) + fabs(a[2] * T[2][j][k]);
+}
+
+/* The scale of J at the points a, b, c (its first `rows` rows, in the order
+ * of residual4() and optri_trilinear_jacobian()): the root sum of squares of
+ * each entry's terms taken in absolute value.  Against it, and not only
+ * against sigma_1, a J that is all rounding -- every point on its epipoles,
+ * on the line of three collinear centres, where the trilinear constraints
+ * vanish identically -- is seen for what it is: its singular values are
+ * noise of any ratio.  Term by term, because a bound from the norms of T and
+ * the points (|a| |b| |c|, as this once was) is loose by the ratio of the
+ * image size to f0, and at f0 = 0.5 it called valid Jacobians rank-deficient
+ * (tests/lib/invariance_test.cpp). */
+static double jacobian_scale(const double T[3][3][3], const double a[3], const double b[3],
+                             const double c[3], int rows)
+{
+    static const double e[2][3] = {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}};
+    double Aabs[3][3], Tabs[2][3][3];
+    contract_abs(T, a, Aabs);
+    for (int s = 0; s < 2; ++s)
+        contract_abs(T, e[s], Tabs[s]);
+    double sum = 0.0;
+    for (int r = 0; r < rows; ++r) {
+        const int p = rows == 4 ? r / 2 : r / 3, q = rows == 4 ? r % 2 : r % 3;
+        for (int s = 0; s < 2; ++s) {
+            const double v0 = pq_bound(Tabs[s], b, c, p, q), v1 = pq_bound(Aabs, e[s], c, p, q),
+                         v2 = pq_bound(Aabs, b, e[s], p, q);
+            sum += v0 * v0 + v1 * v1 + v2 * v2;
+        }
+    }
+    return sqrt(sum);
 }
 
 /* sigma_3(J) > 0: the three independent constraints really are there.  A
@@ -208,9 +243,29 @@ static int jacobian_has_rank3(const double J[9][6], double scale)
     return S[2] > JACOBIAN_RANK_ULPS * DBL_EPSILON * (S[0] > scale ? S[0] : scale);
 }
 
-static double dot3(const double a[3], const double b[3])
+/* Whether the data satisfy the constraints (the first `rows` of the
+ * residual, in the order of residual4() and optri_trilinear()) to the
+ * rounding of their evaluation: each F_pq within 64 ulps of the sum of the
+ * absolute values of its terms.  Such data are their own optimum; this is
+ * also what keeps exact data on the singular locus of the variety -- two
+ * views on their mutual epipoles, where J loses rank -- from looking
+ * degenerate.  The bound is formed term by term, as F_pq is: a bound from
+ * the norms of T and the points (as this once was) is loose by the ratio
+ * of f0 to the image size, and at f0 = 0.5 or 1e7 it called noisy data "on
+ * the variety" (tests/lib/invariance_test.cpp). */
+static int on_variety(const double T[3][3][3], const double a[3], const double b[3],
+                      const double c[3], int rows)
 {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    double A[3][3], Aabs[3][3];
+    optri_contract_first(T, a, A);
+    contract_abs(T, a, Aabs);
+    for (int r = 0; r < rows; ++r) {
+        const int p = rows == 4 ? r / 2 : r / 3, q = rows == 4 ? r % 2 : r % 3;
+        if (!(fabs(optri_trilinear_pq(A, b, c, p, q)) <=
+              64.0 * DBL_EPSILON * pq_bound(Aabs, b, c, p, q)))
+            return 0;
+    }
+    return 1;
 }
 
 optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
@@ -220,27 +275,28 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
     optri_stop_t stop = optri_stop_init();
     for (int k = 0; k < 3; ++k)
         xh[k][0] = x[k][0], xh[k][1] = x[k][1];
+    /* J's scale at the data: the corrections move it by far less than its
+     * own size. */
+    double jscale;
+    {
+        const double a[3] = {x[0][0], x[0][1], 1.0}, b[3] = {x[1][0], x[1][1], 1.0},
+                     c[3] = {x[2][0], x[2][1], 1.0};
+        jscale = jacobian_scale(T, a, b, c, opt->solver == OPTRI_SOLVER_FAST ? 4 : 9);
+    }
     for (int it = 1; it <= opt->max_iterations; ++it) {
         const double a[3] = {xh[0][0], xh[0][1], 1.0};
         const double b[3] = {xh[1][0], xh[1][1], 1.0};
         const double c[3] = {xh[2][0], xh[2][1], 1.0};
-        const double zero = JACOBIAN_RANK_ULPS * DBL_EPSILON * jacobian_scale(a, b, c);
+        const double zero = JACOBIAN_RANK_ULPS * DBL_EPSILON * jscale;
         optri_status_t st;
-        /* Data that satisfy the constraints to the rounding of their
-         * evaluation (|T| = 1, so |F_pq| <= ~|x0| |x1| |x2|) are their own
-         * optimum.  This is also what keeps exact data on the singular locus
-         * of the variety -- two views on their mutual epipoles, where J
-         * loses rank -- from looking degenerate. */
-        const double floor =
-            it == 1 ? 64.0 * DBL_EPSILON * sqrt(dot3(a, a) * dot3(b, b) * dot3(c, c)) : -1.0;
+        /* Data on the variety are their own optimum (on_variety()). */
+        if (it == 1 && on_variety(T, a, b, c, opt->solver == OPTRI_SOLVER_FAST ? 4 : 9)) {
+            *iters = 0;
+            return OPTRI_OK;
+        }
         if (opt->solver == OPTRI_SOLVER_FAST) {
             double J4[4][6], Fh4[4];
             residual4(T, a, b, c, J4, Fh4);
-            if (fabs(Fh4[0]) <= floor && fabs(Fh4[1]) <= floor && fabs(Fh4[2]) <= floor &&
-                fabs(Fh4[3]) <= floor) {
-                *iters = 0;
-                return OPTRI_OK;
-            }
             for (int r = 0; r < 4; ++r)
                 for (int q = 0; q < 6; ++q)
                     Fh4[r] += J4[r][q] * xt[q];
@@ -249,14 +305,7 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
             double J[9][6], F[3][3], Fh[9];
             optri_trilinear_jacobian(T, a, b, c, J);
             optri_trilinear(T, a, b, c, F);
-            int on_variety = 1;
-            for (int r = 0; r < 9; ++r)
-                on_variety = on_variety && fabs(F[r / 3][r % 3]) <= floor;
-            if (on_variety) {
-                *iters = 0;
-                return OPTRI_OK;
-            }
-            if (it == 1 && !jacobian_has_rank3(J, jacobian_scale(a, b, c))) {
+            if (it == 1 && !jacobian_has_rank3(J, jscale)) {
                 *iters = it;
                 return OPTRI_DEGENERATE;
             }

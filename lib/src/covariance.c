@@ -106,6 +106,8 @@ optri_status_t optri_rig_covariance(const optri_rig_t *rig, const optri_result_t
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             V[i][j] = NAN;
+    if (rig->failed < 0)
+        return rig->failed;
     if (!(sigma_px >= 0.0) || !isfinite(sigma_px))
         return OPTRI_ERR_OPTION;
     if (rig->n_views < 2 || rig->n_views > OPTRI_MAX_VIEWS ||

@@ -44,7 +44,7 @@ optri_option_t optri_options_check(const optri_options_t *o)
 
 optri_option_t optri_f0_check(double f0)
 {
-    return f0 > 0.0 && isfinite(f0) ? OPTRI_OPTION_NONE : OPTRI_OPTION_F0;
+    return f0 >= OPTRI_F0_MIN && f0 <= OPTRI_F0_MAX ? OPTRI_OPTION_NONE : OPTRI_OPTION_F0;
 }
 
 const char *optri_option_name(optri_option_t field)
@@ -88,7 +88,8 @@ const char *optri_option_rule(optri_option_t field)
     case OPTRI_OPTION_SIGMA_PX:
         return "must be finite and >= 0 (0: estimated from each point's residual)";
     case OPTRI_OPTION_F0:
-        return "must be finite and > 0";
+        return "must be from " OPTRI_STR(OPTRI_F0_MIN) " to " OPTRI_STR(
+            OPTRI_F0_MAX) " (about the image size in pixels)";
     }
     return "";
 }

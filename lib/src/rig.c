@@ -40,7 +40,30 @@ static int centres_coincide(const double Ci[4], const double Cj[4])
     return (dm < dp ? dm : dp) < 1e-20;
 }
 
-optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[][3][4], double f0)
+/* Rank 3, judged on the rows scaled to unit length: a rank-2 matrix maps
+ * all of space onto a line.  Scaling a row changes neither the rank nor the
+ * camera's meaning for that row, so the test depends neither on the scale
+ * of P nor on f0 (both once made valid cameras "rank-deficient").  The
+ * threshold is far above rounding and far below any real camera (the rows
+ * of K [R | t] are at angles of order one). */
+static int camera_has_rank_3(const double P[3][4])
+{
+    double R[3][4], S[3];
+    for (int r = 0; r < 3; ++r) {
+        double n = 0.0;
+        for (int c = 0; c < 4; ++c)
+            n += P[r][c] * P[r][c];
+        n = sqrt(n);
+        if (!(n > 0.0))
+            return 0;
+        for (int c = 0; c < 4; ++c)
+            R[r][c] = P[r][c] / n;
+    }
+    const optri_status_t st = optri_svd(3, 4, &R[0][0], NULL, S, NULL);
+    return st >= 0 && S[0] > 0.0 && S[2] > 1e-12 * S[0];
+}
+
+static optri_status_t rig_init(optri_rig_t *rig, int n_views, const double P_pix[][3][4], double f0)
 {
     if (!rig || !P_pix)
         return OPTRI_ERR_NULL;
@@ -54,26 +77,39 @@ optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[
     rig->f0 = f0;
     double(*C)[4] = rig->C;
     for (int k = 0; k < n_views; ++k) {
-        double S[3];
+        double big = 0.0;
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 4; ++c) {
                 if (!isfinite(P_pix[k][r][c])) {
                     rig->bad_camera = k;
                     return OPTRI_ERR_NONFINITE;
                 }
-                rig->P_pix[k][r][c] = P_pix[k][r][c];
-                rig->P[k][r][c] = r < 2 ? P_pix[k][r][c] / f0 : P_pix[k][r][c];
+                big = fmax(big, fabs(P_pix[k][r][c]));
             }
-        /* Rank 3 is what makes P a camera: a rank-2 matrix maps all of space
-         * onto a line.  The relative threshold is far above rounding and far
-         * below any real camera (conditioning of a pixel P is ~1e-4). */
-        optri_status_t st = optri_svd(3, 4, &rig->P[k][0][0], NULL, S, NULL);
-        if (st < 0 || !(S[0] > 0.0) || !(S[2] > 1e-12 * S[0])) {
+        /* A projective matrix's scale carries no meaning: P * 1e155 and
+         * P * 1e-200 are P.  Scaling by a power of two (exact) to a largest
+         * entry in [0.5, 1) keeps every square and product below of order
+         * one, where 1e155 overflowed them and 1e-200 underflowed them. */
+        int e = 0;
+        frexp(big, &e);
+        rig->P_exp[k] = e;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) {
+                rig->P_pix[k][r][c] = ldexp(P_pix[k][r][c], -e);
+                rig->P[k][r][c] = r < 2 ? rig->P_pix[k][r][c] / f0 : rig->P_pix[k][r][c];
+            }
+        if (!camera_has_rank_3(rig->P_pix[k])) {
             rig->bad_camera = k;
             return OPTRI_ERR_CAMERA;
         }
-        /* Unit Frobenius norm (= the root sum of the squared singular values)
-         * keeps T and F of order one whatever the scale of the input. */
+        /* Unit Frobenius norm (the root sum of the squared singular values,
+         * as it always was here: a rounding-level change of it moves the
+         * answers of ill-conditioned points). */
+        double S[3];
+        if (optri_svd(3, 4, &rig->P[k][0][0], NULL, S, NULL) < 0) {
+            rig->bad_camera = k;
+            return OPTRI_ERR_CAMERA;
+        }
         const double fro = sqrt(S[0] * S[0] + S[1] * S[1] + S[2] * S[2]);
         for (int r = 0; r < 3; ++r)
             for (int c = 0; c < 4; ++c)
@@ -130,4 +166,14 @@ optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[
         if (optri_trifocal(rig->P[t], rig->P[t + 1], rig->P[t + 2], rig->T[t]) != OPTRI_OK)
             rig->degenerate = 1;
     return rig->degenerate ? OPTRI_DEGENERATE : OPTRI_OK;
+}
+
+optri_status_t optri_rig_init(optri_rig_t *rig, int n_views, const double P_pix[][3][4], double f0)
+{
+    const optri_status_t st = rig_init(rig, n_views, P_pix, f0);
+    /* A refused rig keeps its error, and every call on it returns that
+     * (optri_rig_supports()). */
+    if (st < 0 && rig)
+        rig->failed = st;
+    return st;
 }

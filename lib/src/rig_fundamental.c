@@ -9,7 +9,7 @@
 #include "optri/optri.h"
 #include "optri/svd.h"
 
-optri_status_t optri_rig_init_fundamental(optri_rig_t *rig, const double F_pix[3][3], double f0)
+static optri_status_t rig_init_fundamental(optri_rig_t *rig, const double F_pix[3][3], double f0)
 {
     if (!rig || !F_pix)
         return OPTRI_ERR_NULL;
@@ -19,13 +19,20 @@ optri_status_t optri_rig_init_fundamental(optri_rig_t *rig, const double F_pix[3
         return OPTRI_ERR_OPTION;
     /* F in f0-scaled units, D F D with D = diag(f0, f0, 1), where its entries
      * are of one order and the rank-2 projection is meaningful. */
-    double Fn[3][3], U[3][3], S[3], V[3][3];
+    double Fn[3][3], U[3][3], S[3], V[3][3], big = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             if (!isfinite(F_pix[i][j]))
                 return OPTRI_ERR_NONFINITE;
-            Fn[i][j] = F_pix[i][j] * (i < 2 ? f0 : 1.0) * (j < 2 ? f0 : 1.0);
+            big = fmax(big, fabs(F_pix[i][j]));
         }
+    /* F's scale carries no meaning: a power of two (exact) first, as
+     * optri_rig_init() does for P. */
+    int pow2 = 0;
+    frexp(big, &pow2);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            Fn[i][j] = ldexp(F_pix[i][j], -pow2) * (i < 2 ? f0 : 1.0) * (j < 2 ? f0 : 1.0);
     if (optri_svd(3, 3, &Fn[0][0], &U[0][0], S, &V[0][0]) < 0 || !(S[1] > 1e-12 * S[0]))
         return OPTRI_ERR_CAMERA;
     /* Closest rank-2 matrix (scaled to s1 = 1), and its left null vector e0:
@@ -51,4 +58,13 @@ optri_status_t optri_rig_init_fundamental(optri_rig_t *rig, const double F_pix[3
     optri_status_t st = optri_rig_init(rig, 2, (const double(*)[3][4])P_pix, f0);
     rig->projective = 1;
     return st == OPTRI_OK ? OPTRI_OK : OPTRI_ERR_CAMERA;
+}
+
+optri_status_t optri_rig_init_fundamental(optri_rig_t *rig, const double F_pix[3][3], double f0)
+{
+    const optri_status_t st = rig_init_fundamental(rig, F_pix, f0);
+    /* As optri_rig_init(): a refused rig answers every call with its error. */
+    if (st < 0 && rig)
+        rig->failed = st;
+    return st;
 }

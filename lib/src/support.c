@@ -30,6 +30,9 @@ optri_status_t optri_rig_supports(const optri_rig_t *rig, optri_method_t method)
 {
     if (!rig)
         return OPTRI_ERR_NULL;
+    /* A rig optri_rig_init() refused is no rig. */
+    if (rig->failed < 0)
+        return rig->failed;
     const int max_views = optri_method_max_views(method);
     if (max_views == 0)
         return OPTRI_ERR_OPTION;

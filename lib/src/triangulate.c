@@ -309,16 +309,24 @@ optri_status_t optri_point_triangulate(const optri_rig_t *rig, const optri_optio
      * method (its rays meet only there). */
     const int centres = optri_track_centres(rig, &trk);
     if (opt->method == OPTRI_METHOD_LINEAR || support == OPTRI_DEGENERATE || centres < 2) {
-        /* The DLT on the pixels, as given; on a degenerate rig or track,
-         * also the answer of the optimal method, reported for what it is. */
+        /* The DLT on the pixels, with the matrices as given up to one
+         * common power of two (the rows weigh each view by its matrix's
+         * scale: this is cv::triangulatePoints); on a degenerate rig or
+         * track, also the answer of the optimal method, reported for what
+         * it is. */
         double Xh[4], Pp[OPTRI_MAX_VIEWS][3][4];
-        const double(*P_pix)[3][4] = (const double(*)[3][4])rig->P_pix;
-        if (!trk.full) {
-            for (int m = 0; m < trk.n; ++m)
-                memcpy(Pp[m], rig->P_pix[trk.idx[m]], sizeof Pp[m]);
-            P_pix = (const double(*)[3][4])Pp;
+        int e_max = rig->P_exp[trk.idx[0]];
+        for (int m = 1; m < trk.n; ++m)
+            if (rig->P_exp[trk.idx[m]] > e_max)
+                e_max = rig->P_exp[trk.idx[m]];
+        for (int m = 0; m < trk.n; ++m) {
+            const int d = rig->P_exp[trk.idx[m]] - e_max;
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 4; ++c)
+                    Pp[m][r][c] = ldexp(rig->P_pix[trk.idx[m]][r][c], d);
         }
-        const optri_status_t lin = optri_dlt(trk.n, P_pix, (const double(*)[2])trk.x_pix, 0, Xh);
+        const optri_status_t lin =
+            optri_dlt(trk.n, (const double(*)[3][4])Pp, (const double(*)[2])trk.x_pix, 0, Xh);
         st = support == OPTRI_DEGENERATE || centres < 2 ? OPTRI_DEGENERATE
                                                         : (lin < 0 ? OPTRI_DEGENERATE : lin);
         pt->iterations = 0;

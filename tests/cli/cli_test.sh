@@ -839,6 +839,10 @@ t_usage_errors_exit_2_with_the_usage() {
     expect_usage_error "f0 zero" triangulate -c cam0.P -c cam1.P --f0 0 pts2.txt
     expect_usage_error "f0 negative" triangulate -c cam0.P -c cam1.P --f0 -600 pts2.txt
     expect_usage_error "f0 nan" triangulate -c cam0.P -c cam1.P --f0 nan pts2.txt
+    # Outside the documented range, which the message states (issue 11.5).
+    expect_usage_error "f0 1e15" triangulate -c cam0.P -c cam1.P --f0 1e15 pts2.txt
+    grep -q "f0 must be from 1e-6 to 1e9" err.txt || fail "f0 1e15: range not named: $(cat err.txt)"
+    expect_usage_error "f0 1e-9" triangulate -c cam0.P -c cam1.P --f0 1e-9 pts2.txt
     expect_usage_error "f0 text" triangulate -c cam0.P -c cam1.P --f0 6OO pts2.txt
     expect_usage_error "threads negative" triangulate -c cam0.P -c cam1.P --threads -1 pts2.txt
     expect_usage_error "threads text" triangulate -c cam0.P -c cam1.P --threads two pts2.txt

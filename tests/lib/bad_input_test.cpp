@@ -411,6 +411,202 @@ START_TEST(one_shot_triangulate_returns_rig_errors_in_the_result)
 }
 END_TEST
 
+/* Issue 11, point 4.  A rig optri_rig_init() or optri_rig_init_fundamental()
+ * refused used to answer: optri_rig_triangulate() said `degenerate` with a
+ * finite X (E 592120 px^2 for a rank-2 camera) and the batch said OK.  Now
+ * every call on it returns the refusal and NaN. */
+START_TEST(every_call_on_a_refused_rig_returns_its_error_and_nan)
+{
+    const std::vector<Mat34> good = good_cameras(3);
+    double P[3][3][4];
+    struct Refused {
+        const char *what;
+        optri_status_t st;
+        optri_rig_t rig;
+    };
+    std::vector<Refused> refused;
+    Mat34 rank2 = good[1];
+    rank2.row(2) = 2.0 * rank2.row(0) - 0.5 * rank2.row(1);
+    {
+        std::vector<Mat34> cams = good;
+        cams[1] = rank2;
+        to_array(cams, P);
+        Refused r{"rank-2 camera", OPTRI_ERR_CAMERA, {}};
+        ck_assert_int_eq(optri_rig_init(&r.rig, 3, P, 600.0), r.st);
+        refused.push_back(r);
+    }
+    {
+        to_array(good, P);
+        P[2][1][3] = kNaN;
+        Refused r{"NaN in a camera", OPTRI_ERR_NONFINITE, {}};
+        ck_assert_int_eq(optri_rig_init(&r.rig, 3, P, 600.0), r.st);
+        refused.push_back(r);
+    }
+    {
+        to_array(good, P);
+        Refused r{"f0 out of range", OPTRI_ERR_OPTION, {}};
+        ck_assert_int_eq(optri_rig_init(&r.rig, 3, P, -1.0), r.st);
+        refused.push_back(r);
+    }
+    {
+        to_array(good, P);
+        Refused r{"one view", OPTRI_ERR_SIZE, {}};
+        ck_assert_int_eq(optri_rig_init(&r.rig, 1, P, 600.0), r.st);
+        refused.push_back(r);
+    }
+    {
+        const double F[3][3] = {{1e-6, 2e-6, 1e-3}, {2e-6, 4e-6, 2e-3}, {1e-3, 2e-3, 1.0}};
+        Refused r{"rank-1 F", OPTRI_ERR_CAMERA, {}};
+        ck_assert_int_eq(optri_rig_init_fundamental(&r.rig, F, 600.0), r.st);
+        refused.push_back(r);
+    }
+    {
+        const double F[3][3] = {{0.0, -1e-6, 1e-3}, {1e-6, kInf, -2e-3}, {-1e-3, 2e-3, 0.0}};
+        Refused r{"F with Inf", OPTRI_ERR_NONFINITE, {}};
+        ck_assert_int_eq(optri_rig_init_fundamental(&r.rig, F, 600.0), r.st);
+        refused.push_back(r);
+    }
+    // A good result, for the covariance call.
+    optri_rig_t good_rig = rig_or_fail(good);
+    const Points2 xs = project_all(good, kX);
+    const optri_result_t ok = triangulate(good_rig, optri_options_default(), xs);
+    ck_assert_int_eq(ok.status, OPTRI_OK);
+    double x[OPTRI_MAX_VIEWS][2];
+    for (int k = 0; k < OPTRI_MAX_VIEWS; ++k)
+        x[k][0] = xs[k % 3](0), x[k][1] = xs[k % 3](1);
+
+    for (const Refused &c : refused) {
+        const optri_rig_t &rig = c.rig;
+        ck_assert_msg(rig.failed == c.st, "%s: rig.failed %d", c.what, rig.failed);
+        for (optri_method_t m : {OPTRI_METHOD_OPTIMAL, OPTRI_METHOD_LINEAR}) {
+            const optri_options_t opt = options(m);
+            ck_assert_msg(optri_rig_supports(&rig, m) == c.st, "%s: supports %s", c.what,
+                          optri_status_str(optri_rig_supports(&rig, m)));
+            optri_result_t r = sentinel_result();
+            ck_assert_msg(optri_rig_triangulate(&rig, &opt, x, &r) == c.st, "%s: single", c.what);
+            ck_assert_msg(r.status == c.st && is_nan_result(r, OPTRI_MAX_VIEWS),
+                          "%s: single result not NaN (status %s, E %g)", c.what,
+                          optri_status_str(r.status), r.err_px2);
+            // The classic batch, three points.
+            double xb[3 * OPTRI_MAX_VIEWS][2];
+            for (int i = 0; i < 3 * OPTRI_MAX_VIEWS; ++i)
+                xb[i][0] = x[i % OPTRI_MAX_VIEWS][0], xb[i][1] = x[i % OPTRI_MAX_VIEWS][1];
+            optri_result_t rb[3] = {sentinel_result(), sentinel_result(), sentinel_result()};
+            ck_assert_msg(optri_rig_triangulate_batch(&rig, &opt, 3, xb, rb) == c.st, "%s: batch",
+                          c.what);
+            for (const optri_result_t &q : rb)
+                ck_assert_msg(q.status == c.st && is_nan_result(q, OPTRI_MAX_VIEWS),
+                              "%s: batch result not NaN", c.what);
+            // The lean batch, every output asked for.
+            double X[3][3], E[3], Xh[3][4], xc[3 * OPTRI_MAX_VIEWS][2], V[3][3][3], sg[3];
+            optri_status_t sts[3];
+            int its[3];
+            uint32_t views[3];
+            for (int i = 0; i < 3; ++i) {
+                E[i] = sg[i] = X[i][0] = Xh[i][3] = V[i][1][1] = 12345.0;
+                its[i] = 7, views[i] = 7u, sts[i] = OPTRI_OK;
+            }
+            for (int i = 0; i < 3 * OPTRI_MAX_VIEWS; ++i)
+                xc[i][0] = xc[i][1] = 12345.0;
+            const optri_points_out_t out = {X, E, sts, its, Xh, xc, views, V, sg};
+            ck_assert_msg(optri_rig_triangulate_points(&rig, &opt, 3, xb, NULL, &out) == c.st,
+                          "%s: lean batch", c.what);
+            const int nv = rig.n_views;
+            for (int i = 0; i < 3; ++i) {
+                ck_assert_msg(sts[i] == c.st && std::isnan(X[i][0]) && std::isnan(E[i]) &&
+                                  std::isnan(Xh[i][3]) && std::isnan(V[i][1][1]) &&
+                                  std::isnan(sg[i]) && its[i] == 0 && views[i] == 0u,
+                              "%s: lean output %d not NaN", c.what, i);
+                for (int k = 0; k < nv; ++k)
+                    ck_assert_msg(std::isnan(xc[i * nv + k][0]) && std::isnan(xc[i * nv + k][1]),
+                                  "%s: lean corrected point %d/%d not NaN", c.what, i, k);
+            }
+        }
+        double V[3][3], sigma = 0.0;
+        ck_assert_msg(optri_rig_covariance(&rig, &ok, 0.0, V, &sigma) == c.st, "%s: covariance",
+                      c.what);
+        ck_assert_msg(std::isnan(V[0][0]) && std::isnan(sigma), "%s: covariance not NaN", c.what);
+    }
+}
+END_TEST
+
+/* Issue 11, point 5.  A projective matrix's scale carries no meaning; P *
+ * 1e155 overflowed the rank test's squares (the centres then "coincided")
+ * and P * 1e-200 underflowed them.  The reference is the unscaled rig's
+ * answer, for every mix of scaled cameras, both methods and 2 to 4 views. */
+START_TEST(cameras_scaled_by_1e155_or_1e_minus_200_are_the_same_cameras)
+{
+    const Eigen::Vector3d Xn(0.31, -0.18, 0.42); // the data are noisy: E > 0
+    for (int n = 2; n <= 4 && n <= OPTRI_MAX_VIEWS; ++n) {
+        const std::vector<Mat34> cams = good_cameras(n);
+        Points2 x = project_all(cams, Xn);
+        for (int k = 0; k < n; ++k)
+            x[k] += Eigen::Vector2d(0.7 * (k + 1), -0.4 * k);
+        const optri_rig_t ref_rig = rig_or_fail(cams);
+        const double scales[3][4] = {{1e155, 1e155, 1e155, 1e155},
+                                     {1e-200, 1e-200, 1e-200, 1e-200},
+                                     {1e155, 1e-200, 1.0, 1e155}};
+        for (const double *sc : scales)
+            for (optri_method_t m : {OPTRI_METHOD_OPTIMAL, OPTRI_METHOD_LINEAR}) {
+                // The DLT's rows weigh each view by its matrix's scale (as
+                // cv::triangulatePoints does): only a common scale leaves
+                // the linear answer alone.
+                if (m == OPTRI_METHOD_LINEAR && sc[0] != sc[1])
+                    continue;
+                std::vector<Mat34> P = cams;
+                for (int k = 0; k < n; ++k)
+                    P[k] *= sc[k];
+                optri_status_t st;
+                const optri_rig_t rig = make_rig(P, OPTRI_DEFAULT_F0, &st);
+                ck_assert_msg(st == OPTRI_OK, "%d views, P0 * %g: rig %s", n, sc[0],
+                              optri_status_str(st));
+                const optri_result_t a = triangulate(ref_rig, options(m), x);
+                const optri_result_t b = triangulate(rig, options(m), x);
+                ck_assert_msg(a.status == OPTRI_OK && b.status == a.status,
+                              "%d views, P0 * %g: status %s, unscaled %s", n, sc[0],
+                              optri_status_str(b.status), optri_status_str(a.status));
+                const double dX = (result_point(a) - result_point(b)).norm();
+                ck_assert_msg(dX <= 1e-12 * (1.0 + result_point(a).norm()),
+                              "%d views, P0 * %g, method %d: X off by %g", n, sc[0], m, dX);
+                ck_assert_msg(std::fabs(a.err_px2 - b.err_px2) <= 1e-12 * a.err_px2,
+                              "%d views, P0 * %g, method %d: E %.17g, unscaled %.17g", n, sc[0], m,
+                              b.err_px2, a.err_px2);
+                for (int k = 0; k < n; ++k)
+                    ck_assert_msg((corrected_point(a, k) - corrected_point(b, k)).norm() <= 1e-9,
+                                  "%d views, P0 * %g: corrected point %d moved", n, sc[0], k);
+            }
+    }
+    // A fundamental matrix's scale carries no meaning either.  F * 1e155 is
+    // itself rounded (1e155 is no power of two), and the optimum moves with
+    // F's rounding: measured 1.1e-12 relative in E, held to 1e-10.
+    const Eigen::Matrix3d Fe = fundamental_matrix(good_cameras(2)[0], good_cameras(2)[1]);
+    const Points2 x = {project_all(good_cameras(2), Xn)[0] + Eigen::Vector2d(0.5, -0.3),
+                       project_all(good_cameras(2), Xn)[1] + Eigen::Vector2d(-0.2, 0.6)};
+    optri_result_t ref{};
+    for (double scale : {1.0, 1e155, 1e-200}) {
+        double F[3][3];
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+                F[r][c] = Fe(r, c) * scale;
+        optri_rig_t rig;
+        ck_assert_msg(optri_rig_init_fundamental(&rig, F, 600.0) == OPTRI_OK, "F * %g refused",
+                      scale);
+        const optri_result_t r = triangulate(rig, optri_options_default(), x);
+        if (scale == 1.0) {
+            ref = r;
+            continue;
+        }
+        ck_assert_msg(r.status == ref.status &&
+                          std::fabs(r.err_px2 - ref.err_px2) <= 1e-10 * ref.err_px2,
+                      "F * %g: E %.17g (%s), unscaled %.17g", scale, r.err_px2,
+                      optri_status_str(r.status), ref.err_px2);
+        for (int k = 0; k < 2; ++k)
+            ck_assert_msg((corrected_point(r, k) - corrected_point(ref, k)).norm() <= 1e-9,
+                          "F * %g: corrected point %d moved", scale, k);
+    }
+}
+END_TEST
+
 START_TEST(geometry_functions_reject_null_nonfinite_and_degenerate_cameras)
 {
     std::vector<Mat34> cams = good_cameras(3);
@@ -515,6 +711,8 @@ int main(void)
     tcase_add_test(tc, parallel_rays_report_degenerate);
     tcase_add_test(tc, both_points_at_their_epipoles_report_degenerate);
     tcase_add_test(tc, one_shot_triangulate_returns_rig_errors_in_the_result);
+    tcase_add_test(tc, every_call_on_a_refused_rig_returns_its_error_and_nan);
+    tcase_add_test(tc, cameras_scaled_by_1e155_or_1e_minus_200_are_the_same_cameras);
     tcase_add_test(tc, geometry_functions_reject_null_nonfinite_and_degenerate_cameras);
     tcase_add_test(tc, extreme_but_finite_inputs_give_a_status_and_no_crash);
     suite_add_tcase(s, tc);

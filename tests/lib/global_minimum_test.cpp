@@ -240,8 +240,11 @@ void check_result(const Config &c, Family family, int index, Demand demand, cons
 // Three views: every solver of optri.h, each against the same oracle run.
 // Two views: the solver does not apply (invariance_test checks that), so
 // the default only.
+// cam_scale != 1: optri is given camera k multiplied by cam_scale for even
+// k and by 1 / cam_scale for odd k (the same cameras: the oracle and the
+// checks use the unscaled ones).
 void run_family(int n_views, Family family, int count, std::uint64_t seed, Demand demand,
-                const char *label)
+                const char *label, double cam_scale = 1.0)
 {
     const int n_solvers = n_views == 3 ? kSolverCount : 1;
     Rng rng(seed);
@@ -249,7 +252,10 @@ void run_family(int n_views, Family family, int count, std::uint64_t seed, Deman
     for (int i = 0; i < count; ++i) {
         Config c = random_config(rng, n_views, family);
         optri_status_t st;
-        optri_rig_t rig = make_rig(c.P, OPTRI_DEFAULT_F0, &st);
+        std::vector<Mat34> P = c.P;
+        for (size_t k = 0; k < P.size(); ++k)
+            P[k] *= k % 2 ? 1.0 / cam_scale : cam_scale;
+        optri_rig_t rig = make_rig(P, OPTRI_DEFAULT_F0, &st);
         ck_assert_msg(st == OPTRI_OK, "%s config %d: optri_rig_init -> %s", family_name(family), i,
                       optri_status_str(st));
         OracleResult o = lm_oracle(c.P, c.x);
@@ -340,6 +346,22 @@ START_TEST(three_view_optimal_reaches_global_minimum_next_to_an_epipole)
 {
     run_family(3, Family::near_epipole, 1000, 3010, Demand::optimal_and_determined,
                "next to an epipole");
+}
+END_TEST
+
+/* Issue 11, point 5: cameras multiplied by 1e150 and 1e-150 (alternately)
+ * are the same cameras, and reach the same optimum as the unscaled ones
+ * (the oracle's). */
+START_TEST(optimal_reaches_global_minimum_with_cameras_scaled_by_1e150_and_1e_minus_150)
+{
+    run_family(2, Family::generic, 1000, 2020, Demand::ok_and_optimal, "generic, scaled 1e+-150",
+               1e150);
+    run_family(2, Family::near_epipole, 500, 2021, Demand::optimal_or_degenerate,
+               "next to an epipole, scaled 1e+-150", 1e150);
+    run_family(3, Family::generic, 1000, 3020, Demand::ok_and_optimal, "generic, scaled 1e+-150",
+               1e150);
+    run_family(3, Family::mixed, 500, 3021, Demand::ok_and_optimal,
+               "affine and perspective, scaled 1e+-150", 1e150);
 }
 END_TEST
 
@@ -498,6 +520,8 @@ int main(void)
     tcase_add_test(tc, three_view_optimal_reaches_global_minimum_on_near_degenerate_rigs);
     tcase_add_test(tc, three_view_forward_motion_is_optimal_or_flagged);
     tcase_add_test(tc, two_view_optimal_reaches_global_minimum_next_to_an_epipole);
+    tcase_add_test(tc,
+                   optimal_reaches_global_minimum_with_cameras_scaled_by_1e150_and_1e_minus_150);
     tcase_add_test(tc, three_view_optimal_reaches_global_minimum_next_to_an_epipole);
     tcase_add_test(tc, two_view_optimal_reaches_global_minimum_on_affine_and_mixed_rigs);
     tcase_add_test(tc, three_view_optimal_reaches_global_minimum_on_affine_and_mixed_rigs);

@@ -120,7 +120,9 @@ void check_same(const Config &c, const optri_result_t &a, const optri_result_t &
 void f0_invariance(int n_views, optri_method_t method, std::uint64_t seed)
 {
     const Family families[] = {Family::generic, Family::skewed, Family::collinear};
-    const double f0s[] = {1.0, 1e4, 37.5};
+    // The ends of the documented range (issue 11, point 5) with the values
+    // of ordinary use.
+    const std::vector<double> f0s = {1.0, 1e4, 37.5, OPTRI_F0_MIN, OPTRI_F0_MAX};
     Rng rng(seed);
     Worst w;
     const optri_options_t opt = options(method);
@@ -140,10 +142,11 @@ void f0_invariance(int n_views, optri_method_t method, std::uint64_t seed)
             w.statuses(ref, r, what, i);
         }
     }
-    printf("INVARIANCE %s %d views, f0 in {1, 37.5, 600, 1e4}: worst relative dE %.3g, "
+    printf("INVARIANCE %s %d views, f0 in {%g, 1, 37.5, 600, 1e4, %g}: worst relative dE %.3g, "
            "points %.3g of the tolerance, X %.3g of its tolerance\n",
-           method == OPTRI_METHOD_OPTIMAL ? "optimal" : "linear", n_views, w.E, w.pix, w.X);
-    check_statuses(w, 300 * 3);
+           method == OPTRI_METHOD_OPTIMAL ? "optimal" : "linear", n_views, OPTRI_F0_MIN,
+           OPTRI_F0_MAX, w.E, w.pix, w.X);
+    check_statuses(w, 300 * (int)f0s.size());
 }
 
 // Every solver against the paper's path, on the same configurations.

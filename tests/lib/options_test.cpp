@@ -125,12 +125,19 @@ START_TEST(every_entry_point_refuses_exactly_what_the_check_names)
 }
 END_TEST
 
-START_TEST(f0_must_be_finite_and_positive)
+/* Issue 11, point 5: f0 had no upper or lower bound, and 1e15 or 1e-9 made
+ * valid cameras "rank-deficient".  It now has a documented range, refused
+ * by name outside it (invariance_test checks the answers at its ends). */
+START_TEST(f0_outside_its_documented_range_is_refused_by_name)
 {
-    for (double f0 : {1e-300, 1.0, 600.0, 1e300})
+    for (double f0 : {OPTRI_F0_MIN, 1.0, 600.0, OPTRI_F0_MAX})
         ck_assert_msg(optri_f0_check(f0) == OPTRI_OPTION_NONE, "f0 = %g", f0);
-    for (double f0 : {0.0, -0.0, -600.0, kNaN, kInf, -kInf})
+    for (double f0 : {0.0, -0.0, -600.0, kNaN, kInf, -kInf, 1e-9, 1e15, 1e-300, 1e300,
+                      OPTRI_F0_MIN * (1.0 - 1e-15), OPTRI_F0_MAX * (1.0 + 1e-15)})
         ck_assert_msg(optri_f0_check(f0) == OPTRI_OPTION_F0, "f0 = %g", f0);
+    ck_assert_str_eq(optri_option_name(OPTRI_OPTION_F0), "f0");
+    ck_assert_msg(strstr(optri_option_rule(OPTRI_OPTION_F0), "from 1e-6 to 1e9") != NULL,
+                  "rule: %s", optri_option_rule(OPTRI_OPTION_F0));
 }
 END_TEST
 
@@ -164,7 +171,7 @@ int main()
     tcase_add_test(tc, defaults_are_the_documented_ones);
     tcase_add_test(tc, check_names_the_field_out_of_range);
     tcase_add_test(tc, every_entry_point_refuses_exactly_what_the_check_names);
-    tcase_add_test(tc, f0_must_be_finite_and_positive);
+    tcase_add_test(tc, f0_outside_its_documented_range_is_refused_by_name);
     tcase_add_test(tc, names_and_rules_make_a_sentence_for_every_field);
     suite_add_tcase(s, tc);
     return run_suite(s);

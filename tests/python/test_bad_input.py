@@ -151,9 +151,14 @@ def test_triangulate_checks_its_arguments_by_name(rng):
         (dict(Ps=Ps, points=xs, method=0), ValueError, r"^method must be optimal or linear"),
         (dict(Ps=Ps, points=xs, solver="qr"), ValueError,
          r"^solver must be fast, paper or normal, got 'qr'$"),
-        (dict(Ps=Ps, points=xs, f0=0.0), ValueError, r"^f0 must be finite and > 0, got 0\.0$"),
-        (dict(Ps=Ps, points=xs, f0=-600), ValueError, r"^f0 must be finite and > 0, got -600"),
-        (dict(Ps=Ps, points=xs, f0=np.nan), ValueError, r"^f0 must be finite and > 0, got nan$"),
+        (dict(Ps=Ps, points=xs, f0=0.0), ValueError,
+         r"^f0 must be from 1e-6 to 1e9 \(about the image size in pixels\), got 0\.0$"),
+        (dict(Ps=Ps, points=xs, f0=-600), ValueError, r"^f0 must be from 1e-6 to 1e9 .*, got -600"),
+        (dict(Ps=Ps, points=xs, f0=np.nan), ValueError, r"^f0 must be from 1e-6 to 1e9 .*, got nan$"),
+        # Outside the documented range: refused by name, where 1e15 and 1e-9
+        # used to make valid cameras "rank-deficient" (issue 11.5).
+        (dict(Ps=Ps, points=xs, f0=1e15), ValueError, r"^f0 must be from 1e-6 to 1e9 .*, got 1000000000000000\.0$"),
+        (dict(Ps=Ps, points=xs, f0=1e-9), ValueError, r"^f0 must be from 1e-6 to 1e9 .*, got 1e-09$"),
         (dict(Ps=Ps, points=xs, f0="600"), TypeError, r"f0 must be a number"),
         (dict(Ps=Ps, points=xs, max_iterations=0), ValueError,
          r"^max_iterations must be a whole number from 1 to 100000, got 0$"),

@@ -161,8 +161,17 @@ typedef enum optri_option {
  */
 OPTRI_API optri_option_t optri_options_check(const optri_options_t *opt);
 
-/* OPTRI_OPTION_NONE when f0 is a valid scale constant, else OPTRI_OPTION_F0
- * (the rule optri_rig_init() applies). */
+/* The range of f0 (pixels), ends included.  f0 only conditions the
+ * arithmetic (about the image size is best): across this range the answers
+ * are those of f0 = 600 to the tolerance of invariance_test, and far
+ * outside it the f0-scaled coordinates lose the digits f0 is there to keep
+ * (lib/doc/math.md, "Coordinates and scale"). */
+#define OPTRI_F0_MIN 1e-6
+#define OPTRI_F0_MAX 1e9
+
+/* OPTRI_OPTION_NONE when f0 is a valid scale constant (finite, from
+ * OPTRI_F0_MIN to OPTRI_F0_MAX), else OPTRI_OPTION_F0 (the rule
+ * optri_rig_init() applies). */
 OPTRI_API optri_option_t optri_f0_check(double f0);
 
 /* The C name of a field, e.g. "max_iterations", "f0"; "" for NONE. */
@@ -190,8 +199,12 @@ typedef struct optri_f_basis {
 typedef struct optri_rig {
     int n_views;
     double f0;
-    /* The matrices exactly as given, for the linear method. */
+    /* The matrices as given, each scaled by 2^-P_exp[k] (exact) to a
+     * largest entry in [0.5, 1): the same cameras, whatever their scale.
+     * The linear method undoes the relative scaling (its rows weigh the
+     * views by their matrices' scales, as cv::triangulatePoints does). */
     double P_pix[OPTRI_MAX_VIEWS][3][4];
+    int P_exp[OPTRI_MAX_VIEWS];
     /* diag(1/f0, 1/f0, 1) * P_pix, scaled to unit Frobenius norm. */
     double P[OPTRI_MAX_VIEWS][3][4];
     /* sign(det M) of the normalised P = [M | p4]; the depth of X in view k
@@ -225,6 +238,11 @@ typedef struct optri_rig {
     int centre_of[OPTRI_MAX_VIEWS];
     /* Index of the camera that made optri_rig_init() fail, or -1. */
     int bad_camera;
+    /* The caller error optri_rig_init() or optri_rig_init_fundamental()
+     * returned for this rig, else 0 (OPTRI_OK).  A refused rig answers every
+     * call with this error and NaN outputs (optri_rig_supports() returns
+     * it), rather than whatever its half-filled fields would give. */
+    optri_status_t failed;
     /* Non-zero for a rig made by optri_rig_init_fundamental(): the cameras
      * are a canonical projective pair, so X_world has no metric meaning and
      * depth signs (cheirality) are not checked; the corrected points are
@@ -303,7 +321,11 @@ OPTRI_API int optri_method_max_views(optri_method_t method);
  *         OPTRI_ERR_UNSUPPORTED: the method does not serve rig->n_views
  *           views in this version (optri_method_max_views());
  *         OPTRI_ERR_NULL; OPTRI_ERR_SIZE (rig->n_views out of range: not a
- *           rig optri_rig_init() accepted); OPTRI_ERR_OPTION (not a method).
+ *           rig optri_rig_init() accepted); OPTRI_ERR_OPTION (not a method);
+ *         for a rig that optri_rig_init() or optri_rig_init_fundamental()
+ *           refused, the error it returned then (rig->failed), whatever
+ *           the method: every triangulation call on it returns that error
+ *           with NaN outputs.
  */
 OPTRI_API optri_status_t optri_rig_supports(const optri_rig_t *rig, optri_method_t method);
 
@@ -379,7 +401,8 @@ OPTRI_API optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const opt
  * @return OPTRI_OK when the arguments are valid (each point's outcome is in
  *         its res[i].status), else the caller error (nothing written):
  *         OPTRI_ERR_NULL, OPTRI_ERR_OPTION, and the caller errors of
- *         optri_rig_supports().
+ *         optri_rig_supports() -- except that on a rig optri_rig_init()
+ *         refused every result is NaN with that error as its status.
  */
 OPTRI_API optri_status_t optri_rig_triangulate_batch(const optri_rig_t *rig,
                                                      const optri_options_t *opt, size_t n,
@@ -425,7 +448,9 @@ typedef struct optri_points_out {
  * and the same answers as optri_rig_triangulate() point by point.
  * @return OPTRI_OK when the arguments are valid, else the caller error
  *         (nothing written): OPTRI_ERR_NULL (rig, out, or x_pix with n > 0),
- *         OPTRI_ERR_OPTION, and the caller errors of optri_rig_supports().
+ *         OPTRI_ERR_OPTION, and the caller errors of optri_rig_supports() --
+ *         except that on a rig optri_rig_init() refused every output is NaN
+ *         (statuses: that error; views and iterations: 0).
  */
 OPTRI_API optri_status_t optri_rig_triangulate_points(const optri_rig_t *rig,
                                                       const optri_options_t *opt, size_t n,
@@ -443,7 +468,8 @@ OPTRI_API optri_status_t optri_rig_triangulate_points(const optri_rig_t *rig,
  * @return OPTRI_OK; OPTRI_ERR_NULL; OPTRI_ERR_OPTION (sigma_px < 0 or not
  *         finite); OPTRI_ERR_SIZE (res->views is not a set of two or more
  *         of the rig's views); OPTRI_DEGENERATE (the point is not finite
- *         or its rays are parallel: no finite covariance).
+ *         or its rays are parallel: no finite covariance); on a rig
+ *         optri_rig_init() refused, its error (rig->failed).
  */
 OPTRI_API optri_status_t optri_rig_covariance(const optri_rig_t *rig, const optri_result_t *res,
                                               double sigma_px, double V[3][3], double *sigma_used);
