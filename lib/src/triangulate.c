@@ -96,7 +96,9 @@ static double point_from_corrected(const optri_track_t *trk, const double xh[][2
  * nothing (their rays meet at the centre, wherever X is). */
 static double rays_cond(const optri_rig_t *rig, const optri_track_t *trk, const double Xh[4])
 {
-    const int n = trk->n;
+    /* (n <= OPTRI_MAX_VIEWS always holds: it is said for the compiler of
+     * a build with few views, which cannot see it.) */
+    const int n = trk->n < OPTRI_MAX_VIEWS ? trk->n : OPTRI_MAX_VIEWS;
     double u[OPTRI_MAX_VIEWS][2], Xc[4], best = 0.0;
     int have[OPTRI_MAX_VIEWS] = {0};
     for (int i = 0; i < n; ++i)
@@ -315,18 +317,28 @@ optri_status_t optri_point_triangulate(const optri_rig_t *rig, const optri_optio
          * track, also the answer of the optimal method, reported for what
          * it is. */
         double Xh[4], Pp[OPTRI_MAX_VIEWS][3][4];
+        const int nv = trk.n < OPTRI_MAX_VIEWS ? trk.n : OPTRI_MAX_VIEWS; /* (as in rays_cond()) */
         int e_max = rig->P_exp[trk.idx[0]];
-        for (int m = 1; m < trk.n; ++m)
+        for (int m = 1; m < nv; ++m)
             if (rig->P_exp[trk.idx[m]] > e_max)
                 e_max = rig->P_exp[trk.idx[m]];
-        for (int m = 0; m < trk.n; ++m) {
-            const int d = rig->P_exp[trk.idx[m]] - e_max;
-            for (int r = 0; r < 3; ++r)
-                for (int c = 0; c < 4; ++c)
-                    Pp[m][r][c] = ldexp(rig->P_pix[trk.idx[m]][r][c], d);
+        int rescale = 0;
+        for (int m = 0; m < nv; ++m)
+            rescale = rescale || rig->P_exp[trk.idx[m]] != e_max;
+        const double(*P_lin)[3][4] = (const double(*)[3][4])rig->P_pix;
+        if (!trk.full || rescale) {
+            for (int m = 0; m < nv; ++m) {
+                const int d = rig->P_exp[trk.idx[m]] - e_max;
+                if (d == 0)
+                    memcpy(Pp[m], rig->P_pix[trk.idx[m]], sizeof Pp[m]);
+                else
+                    for (int r = 0; r < 3; ++r)
+                        for (int c = 0; c < 4; ++c)
+                            Pp[m][r][c] = ldexp(rig->P_pix[trk.idx[m]][r][c], d);
+            }
+            P_lin = (const double(*)[3][4])Pp;
         }
-        const optri_status_t lin =
-            optri_dlt(trk.n, (const double(*)[3][4])Pp, (const double(*)[2])trk.x_pix, 0, Xh);
+        const optri_status_t lin = optri_dlt(trk.n, P_lin, (const double(*)[2])trk.x_pix, 0, Xh);
         st = support == OPTRI_DEGENERATE || centres < 2 ? OPTRI_DEGENERATE
                                                         : (lin < 0 ? OPTRI_DEGENERATE : lin);
         pt->iterations = 0;
