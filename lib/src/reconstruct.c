@@ -135,29 +135,43 @@ double optri_reprojection_error(int n, const double P[][3][4], const double x[][
     return E;
 }
 
-/* |P Xh| <= tau |P| |Xh| (Frobenius norm of P): Xh within tau, relative,
- * of the null space of P, i.e. of its centre.  No square roots. */
-static int centre_within(const double P[3][4], const double Xh[4], double tau)
+/* |P Xh|^2 into *px and |P|^2 |Xh|^2 (Frobenius norm of P) into *scale:
+ * Xh is within tau, relative, of the null space of P, i.e. of its centre,
+ * when px <= tau^2 scale.  No square roots. */
+static void centre_terms(const double P[3][4], const double Xh[4], double *px, double *scale)
 {
-    double px = 0.0, pp = 0.0;
+    double w2 = 0.0, pp = 0.0;
     for (int r = 0; r < 3; ++r) {
         const double *q = P[r];
         const double w = q[0] * Xh[0] + q[1] * Xh[1] + q[2] * Xh[2] + q[3] * Xh[3];
-        px += w * w;
+        w2 += w * w;
         pp += q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
     }
-    const double xx = Xh[0] * Xh[0] + Xh[1] * Xh[1] + Xh[2] * Xh[2] + Xh[3] * Xh[3];
-    return px <= tau * tau * pp * xx;
+    *px = w2;
+    *scale = pp * (Xh[0] * Xh[0] + Xh[1] * Xh[1] + Xh[2] * Xh[2] + Xh[3] * Xh[3]);
 }
 
 int optri_at_centre(const double P[3][4], const double Xh[4])
 {
-    return centre_within(P, Xh, OPTRI_AT_CENTRE);
+    double px, scale;
+    centre_terms(P, Xh, &px, &scale);
+    return px <= OPTRI_AT_CENTRE * OPTRI_AT_CENTRE * scale;
 }
 
 int optri_near_centre(const double P[3][4], const double Xh[4])
 {
-    return centre_within(P, Xh, OPTRI_NEAR_CENTRE);
+    double px, scale;
+    centre_terms(P, Xh, &px, &scale);
+    return px <= OPTRI_NEAR_CENTRE * OPTRI_NEAR_CENTRE * scale;
+}
+
+int optri_centre_class(const double P[3][4], const double Xh[4])
+{
+    double px, scale;
+    centre_terms(P, Xh, &px, &scale);
+    if (px <= OPTRI_AT_CENTRE * OPTRI_AT_CENTRE * scale)
+        return OPTRI_AT_CENTRE_OF;
+    return px <= OPTRI_NEAR_CENTRE * OPTRI_NEAR_CENTRE * scale ? OPTRI_NEAR_CENTRE_OF : 0;
 }
 
 /* Reprojection residuals of X over n views, accumulated into the

@@ -74,6 +74,15 @@ int optri_at_centre(const double P[3][4], const double Xh[4]);
 #define OPTRI_NEAR_CENTRE 1e-2
 int optri_near_centre(const double P[3][4], const double Xh[4]);
 
+/* Both questions of one view at the cost of one: OPTRI_AT_CENTRE_OF if
+ * optri_at_centre(), else OPTRI_NEAR_CENTRE_OF if optri_near_centre(), else
+ * 0 (the two thresholds nest). */
+enum {
+    OPTRI_NEAR_CENTRE_OF = 1,
+    OPTRI_AT_CENTRE_OF = 2
+};
+int optri_centre_class(const double P[3][4], const double Xh[4]);
+
 /* Sum over n views of ||x_k - pi(P_k Xh)||^2, units of P; a view whose
  * centre Xh is at (optri_at_centre()) adds nothing. */
 double optri_reprojection_error(int n, const double P[][3][4], const double x[][2],

@@ -185,13 +185,16 @@ optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *t
      * rays do not determine (st degenerate) is any point of a line: the
      * correction's points are then the answer in every view. */
     int from_xh = xh && st == OPTRI_DEGENERATE;
-    for (int m = 0; xh && m < n; ++m)
-        from_xh = from_xh || optri_near_centre(trk->P[m], Xh);
+    int centre[OPTRI_TRACK_VIEWS];
+    for (int m = 0; m < n; ++m) {
+        centre[m] = optri_centre_class(trk->P[m], Xh);
+        from_xh = from_xh || (xh && centre[m] != 0);
+    }
     for (int m = 0; m < n; ++m) {
         double u[2];
         if (from_xh) {
             u[0] = xh[m][0] * rig->f0, u[1] = xh[m][1] * rig->f0;
-        } else if (optri_at_centre(trk->P[m], Xh)) {
+        } else if (centre[m] == OPTRI_AT_CENTRE_OF) {
             /* Every ray of the camera passes through its centre: the view
              * is at its observation (reconstruct.h, optri_at_centre()). */
             u[0] = trk->x_pix[m][0], u[1] = trk->x_pix[m][1];

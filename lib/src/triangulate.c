@@ -67,6 +67,14 @@ static double point_from_corrected(const optri_track_t *trk, const double xh[][2
     if (!(best > 0.0))
         optri_dlt(n, trk->P, xh, 1, Xh);
     *cond = best;
+    /* Two views, a settled correction and its intersection: X is on both
+     * rays (below), E is the correction's, and the caller needs it only to
+     * be finite -- optri_point_finish() measures the point's own, in
+     * pixels.  Saves two projections and two centre tests a point. */
+    if (n == 2 && settled && best > 0.0) {
+        *consistent = 1;
+        return E_corr;
+    }
     double E = optri_reprojection_error(n, trk->P, xn, Xh);
     /* Consistency: the claimed E and the E of X agree to 1e-6 relative, or
      * to the rounding floor of a noise-free point.  Two views need no check:
