@@ -99,6 +99,17 @@ optri_status_t optri_correctN(int n, const double T[][3][3][3], const double x[]
 #define OPTRI_STOP_ULPS 8.0
 #define OPTRI_STOP_STAGNATION 1e-8
 
+/* sigma_3 of the trilinear Jacobian J, relative to the larger of sigma_1
+ * and the scale J would have (correct3.c, jacobian_scale()), below which J
+ * has rank < 3 to working precision.
+ * The entries of J are sums of products of a unit-norm T and the points'
+ * coordinates, each good to a few ulps of that scale, and the SVD adds a
+ * few more relative to sigma_1: a rank-2 J shows a sigma_3 of some tens of
+ * ulps.  1000 ulps (2.2e-13) is above that noise with margin, and far below
+ * the sigma_3 of any point that the constraints fix.  correct3.c cuts its
+ * 9x6 Jacobian here, correctN.c the stacked constraints of n views. */
+#define OPTRI_JACOBIAN_RANK_ULPS 1e3
+
 typedef struct optri_stop {
     double E_prev;  /* < 0: no previous value */
     double dE_prev; /* < 0: no previous change */

@@ -134,6 +134,15 @@ static double phi_at(const secular_t *q, const tpt_t *p, int mask, double *dphi,
     return q->g0 - 2.0 * mu * sum;
 }
 
+/* phi's rounding at the root, in ulps of g0 (see solve_secular()). */
+#define PHI_ROUND_ULPS 4.0
+/* A pole term's coefficient within this many ulps of the largest counts as
+ * zero (the hard case, see solve_secular()). */
+#define HARD_CASE_ULPS 16.0
+/* Data whose g is within this many ulps of the sum of its terms' absolute
+ * values satisfy the constraint to the rounding of its evaluation. */
+#define ON_CONSTRAINT_ULPS 8.0
+
 /* The root of phi on (-1, 1): delta in the singular basis, the iteration
  * count, OPTRI_OK or OPTRI_NOT_CONVERGED (opt->max_iterations reached;
  * delta is the last iterate). */
@@ -142,7 +151,7 @@ static optri_status_t solve_secular(const secular_t *q, const optri_options_t *o
 {
     /* phi = g0 - 2 mu sum, and at the root the two terms are equal: its
      * rounding is a few ulps of g0. */
-    const double phi_round = 4.0 * DBL_EPSILON * fabs(q->g0);
+    const double phi_round = PHI_ROUND_ULPS * DBL_EPSILON * fabs(q->g0);
     const int up = q->g0 > 0.0; /* phi(0) = g0 and phi decreases */
     const int mask = pole_terms(q, up);
     /* The bracket [lo, hi] in t, the poles as its outer ends. */
@@ -168,7 +177,7 @@ static optri_status_t solve_secular(const secular_t *q, const optri_options_t *o
     for (int i = 0; i < 4; ++i)
         if (mask & (1 << i)) {
             double *c = i % 2 ? &qh.M[i / 2] : &qh.P[i / 2];
-            if (fabs(*c) <= 16.0 * DBL_EPSILON * big)
+            if (fabs(*c) <= HARD_CASE_ULPS * DBL_EPSILON * big)
                 *c = 0.0;
             else
                 hard = 0;
@@ -428,7 +437,7 @@ optri_status_t optri_correct2(const double F[3][3], const optri_f_basis_t *basis
      * match on its epipole (F x1 = 0 or x0^T F = 0) is its own optimum.
      * Anywhere else the correction this skips is below 1e-15 of the
      * coordinates. */
-    if (!(fabs(g0) > 8.0 * DBL_EPSILON * gabs))
+    if (!(fabs(g0) > ON_CONSTRAINT_ULPS * DBL_EPSILON * gabs))
         return OPTRI_OK;
 
     const double(*U)[2] = basis->U, (*V)[2] = basis->V;

@@ -175,15 +175,6 @@ static void residual4(const double T[3][3][3], const double a[3], const double b
     }
 }
 
-/* sigma_3 of J, relative to the larger of sigma_1 and the scale J would
- * have (jacobian_scale()), below which J has rank < 3 to working precision.
- * The entries of J are sums of products of a unit-norm T and the points'
- * coordinates, each good to a few ulps of that scale, and the SVD adds a
- * few more relative to sigma_1: a rank-2 J shows a sigma_3 of some tens of
- * ulps.  1000 ulps (2.2e-13) is above that noise with margin, and far below
- * the sigma_3 of any point that the constraints fix. */
-#define JACOBIAN_RANK_ULPS 1e3
-
 /* A bound of |F_pq(M, y, z)| term by term, for M >= 0 entrywise (the
  * absolute values of the contracted tensor). */
 static double pq_bound(const double M[3][3], const double y[3], const double z[3], int p, int q)
@@ -240,7 +231,7 @@ static int jacobian_has_rank3(const double J[9][6], double scale)
     double S[6];
     if (optri_svd(9, 6, &J[0][0], NULL, S, NULL) < 0)
         return 0;
-    return S[2] > JACOBIAN_RANK_ULPS * DBL_EPSILON * (S[0] > scale ? S[0] : scale);
+    return S[2] > OPTRI_JACOBIAN_RANK_ULPS * DBL_EPSILON * (S[0] > scale ? S[0] : scale);
 }
 
 /* Whether the data satisfy the constraints (the first `rows` of the
@@ -253,6 +244,7 @@ static int jacobian_has_rank3(const double J[9][6], double scale)
  * the norms of T and the points (as this once was) is loose by the ratio
  * of f0 to the image size, and at f0 = 0.5 or 1e7 it called noisy data "on
  * the variety" (tests/lib/invariance_test.cpp). */
+#define ON_VARIETY_ULPS 64.0
 static int on_variety(const double T[3][3][3], const double a[3], const double b[3],
                       const double c[3], int rows)
 {
@@ -262,7 +254,7 @@ static int on_variety(const double T[3][3][3], const double a[3], const double b
     for (int r = 0; r < rows; ++r) {
         const int p = rows == 4 ? r / 2 : r / 3, q = rows == 4 ? r % 2 : r % 3;
         if (!(fabs(optri_trilinear_pq(A, b, c, p, q)) <=
-              64.0 * DBL_EPSILON * pq_bound(Aabs, b, c, p, q)))
+              ON_VARIETY_ULPS * DBL_EPSILON * pq_bound(Aabs, b, c, p, q)))
             return 0;
     }
     return 1;
@@ -287,7 +279,7 @@ optri_status_t optri_correct3(const double T[3][3][3], const double x[3][2],
         const double a[3] = {xh[0][0], xh[0][1], 1.0};
         const double b[3] = {xh[1][0], xh[1][1], 1.0};
         const double c[3] = {xh[2][0], xh[2][1], 1.0};
-        const double zero = JACOBIAN_RANK_ULPS * DBL_EPSILON * jscale;
+        const double zero = OPTRI_JACOBIAN_RANK_ULPS * DBL_EPSILON * jscale;
         optri_status_t st;
         /* Data on the variety are their own optimum (on_variety()). */
         if (it == 1 && on_variety(T, a, b, c, opt->solver == OPTRI_SOLVER_FAST ? 4 : 9)) {

@@ -206,8 +206,8 @@ optri_status_t optri_correctN(int n, const double T[][3][3][3], const double x[]
         /* Rank below 2n - 3 at the data: fewer independent constraints than
          * the variety's codimension, so the points sit where it is singular
          * (on epipoles, on the line of centres); the same cut as the
-         * three-view rank check. */
-        if (st < 0 || (it == 1 && !(sr > 1e3 * DBL_EPSILON))) {
+         * three-view rank check (correct.h). */
+        if (st < 0 || (it == 1 && !(sr > OPTRI_JACOBIAN_RANK_ULPS * DBL_EPSILON))) {
             *iters = it;
             return OPTRI_DEGENERATE;
         }
