@@ -50,6 +50,17 @@ double projective_distance(const Eigen::Vector4d &X, const Eigen::Vector4d &Y)
                      (X.normalized() + Y.normalized()).norm());
 }
 
+/* Three cameras on the z axis at z = 0, 1, 2, each looking along +z: the
+ * depth of a point in camera k is z - k. */
+void z_axis_cameras(double Pa[3][3][4])
+{
+    const Eigen::Matrix3d K = intrinsic_matrix(Intrinsics());
+    std::vector<Mat34> P;
+    for (double z : {0.0, 1.0, 2.0})
+        P.push_back(camera_matrix(K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, z)));
+    to_array(P, Pa);
+}
+
 } // namespace
 
 START_TEST(dlt_with_normalised_rows_is_the_svd_solution_and_without_is_opencvs)
@@ -162,12 +173,8 @@ END_TEST
  * vote from it; the other cameras still vote. */
 START_TEST(cheirality_leaves_out_affine_cameras_and_the_camera_at_whose_centre_the_point_is)
 {
-    const Eigen::Matrix3d K = intrinsic_matrix(Intrinsics());
-    std::vector<Mat34> P;
-    for (double z : {0.0, 1.0, 2.0})
-        P.push_back(camera_matrix(K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, z)));
     double Pa[3][3][4];
-    to_array(P, Pa);
+    z_axis_cameras(Pa);
     const double sign[3] = {1.0, 1.0, 1.0};
     // At camera 1's centre: camera 0 says in front, camera 2 behind.
     double at1[4] = {0.0, 0.0, 1.0, 1.0};
@@ -179,7 +186,7 @@ START_TEST(cheirality_leaves_out_affine_cameras_and_the_camera_at_whose_centre_t
     ck_assert_int_eq(optri_cheirality(2, Pa, sign, off1), OPTRI_BEHIND_CAMERA);
     // An affine camera 1 (no depth sign) between the other two.
     double A[3][3][4];
-    to_array(P, A);
+    z_axis_cameras(A);
     for (int c = 0; c < 4; ++c)
         A[1][2][c] = c == 3 ? 1.0 : 0.0;
     const double asign[3] = {1.0, 0.0, 1.0};
@@ -247,12 +254,8 @@ END_TEST
 START_TEST(cheirality_asks_that_every_depth_sign_agree)
 {
     // Three cameras on the z axis looking along +z; depth = z - z_k.
-    const Eigen::Matrix3d K = intrinsic_matrix(Intrinsics());
-    std::vector<Mat34> P;
-    for (double z : {0.0, 1.0, 2.0})
-        P.push_back(camera_matrix(K, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, z)));
     double Pa[3][3][4];
-    to_array(P, Pa);
+    z_axis_cameras(Pa);
     const double sign[3] = {1.0, 1.0, 1.0};
     auto at = [&](double z) {
         double Xh[4] = {0.1, 0.2, z, 1.0};
