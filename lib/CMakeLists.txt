@@ -48,6 +48,7 @@ add_library(optri_objects OBJECT
   src/correctN.c
   src/optimalN.c
   src/covariance.c
+  src/point_status.c
   src/result.c
   src/triangulate.c
   src/batch.c)

@@ -1,11 +1,16 @@
 /*
  * correct.h (internal) -- optimal correction of image points onto the
  * variety of consistent point sets: the epipolar variety for two views
- * (correct2.c) and the trilinear variety for three (correct3.c).
+ * (correct2.c), the trilinear variety for three (correct3.c), and the
+ * stacked trilinear constraints of the consecutive triplets for four or
+ * more (correctN.c, the PAPER and NORMAL solvers of N views) -- and the
+ * stopping rule all three share.
  *
  * All points are f0-normalised inhomogeneous coordinates (x/f0, y/f0); the
  * third homogeneous coordinate is 1 and never moves (the paper's
- * P_k = diag(1, 1, 0)).
+ * P_k = diag(1, 1, 0)).  A correction's return value says how its run
+ * ended (stopped by its rule, at its cap, or unable to start); what that
+ * means for the point is point_status.c's.
  */
 #ifndef OPTRI_SRC_CORRECT_H
 #define OPTRI_SRC_CORRECT_H
@@ -14,6 +19,7 @@
 #include <math.h>
 
 #include "optri/optri.h"
+#include "tolerances.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -80,35 +86,16 @@ optri_status_t optri_correctN(int n, const double T[][3][3][3], const double x[]
 
 /*
  * The shared stopping rule, fed one E per iteration (lib/doc/math.md,
- * "Stopping").  It stops when E has stopped changing:
+ * "Stopping"; its constants, with their reasons, are in tolerances.h).  It
+ * stops when E has stopped changing:
  *  - |dE| <= tol * E_prev (opt->tol), or
- *  - |dE| is at the rounding floor: a correction x~ of size sqrt(E) whose
- *    coordinates (O(1) after f0 scaling) move by rounding of u ulps changes
- *    E by about 2 u eps sqrt(E), far more than tol * E when E is small.
- *    Each iterate is recomputed from J and F, whose evaluation leaves a few
- *    ulps in each of up to six coordinates: u = OPTRI_STOP_ULPS = 8, so the
- *    floor is 16 eps sqrt(E); or
- *  - |dE| is already tiny (OPTRI_STOP_STAGNATION = 1e-8 relative) and no
- *    longer shrinking: the iteration converges at least linearly, so a
- *    change that stops shrinking is rounding noise, whatever its exact size
- *    (the J of a weakly curved constraint amplifies it beyond the floor
- *    above).
- * A genuinely oscillating iteration changes E by far more than 1e-8 and
- * runs to the cap.
+ *  - |dE| is at the rounding floor 2 u eps sqrt(E), u = OPTRI_STOP_ULPS:
+ *    far more than tol * E when E is small; or
+ *  - |dE| is already tiny (OPTRI_STOP_STAGNATION relative) and no longer
+ *    shrinking: rounding noise, whatever its exact size.
+ * A genuinely oscillating iteration changes E by far more and runs to the
+ * cap.
  */
-#define OPTRI_STOP_ULPS 8.0
-#define OPTRI_STOP_STAGNATION 1e-8
-
-/* sigma_3 of the trilinear Jacobian J, relative to the larger of sigma_1
- * and the scale J would have (correct3.c, jacobian_scale()), below which J
- * has rank < 3 to working precision.
- * The entries of J are sums of products of a unit-norm T and the points'
- * coordinates, each good to a few ulps of that scale, and the SVD adds a
- * few more relative to sigma_1: a rank-2 J shows a sigma_3 of some tens of
- * ulps.  1000 ulps (2.2e-13) is above that noise with margin, and far below
- * the sigma_3 of any point that the constraints fix.  correct3.c cuts its
- * 9x6 Jacobian here, correctN.c the stacked constraints of n views. */
-#define OPTRI_JACOBIAN_RANK_ULPS 1e3
 
 typedef struct optri_stop {
     double E_prev;  /* < 0: no previous value */

@@ -29,8 +29,9 @@
  * differs from the primary solution (the error really has several minima
  * there), a wider set is tried as well -- the linear point, every pair's
  * two-view optimum, every consecutive triplet's three-view optimum, each
- * polished -- and if any of them still improves on the rescue, the result
- * is flagged (report.unsettled).  In the configurations above none did.
+ * polished -- and if any of them still improves on the rescue, the report
+ * says so (report.unsettled), for the point's status (point_status.c).  In
+ * the configurations above none did.
  */
 #include "optimalN.h"
 
@@ -45,6 +46,7 @@
 #include "optri/svd.h"
 #include "point_lm.h"
 #include "reconstruct.h"
+#include "tolerances.h"
 
 /* The linear point: the eigenvector of the smallest eigenvalue of the 4x4
  * normal matrix of the unit-normalised rows of eq. 40 (the DLT of
@@ -214,46 +216,28 @@ static int triplet_point(const double P[][3][4], const double C[][4], const doub
         xt[k][0] = x[i + k][0], xt[k][1] = x[i + k][1];
     if (optri_correct3((const double(*)[3][3])T, (const double(*)[2])xt, &o, xht, &it) < 0)
         return 0;
-    double best = 0.0, Xc[4];
-    for (int a = 0; a < 3; ++a)
-        for (int b = a + 1; b < 3; ++b) {
-            const double cond = optri_intersect2(P[i + a], C[i + a], P[i + b], xht[a], xht[b], Xc);
-            if (cond > best)
-                best = cond, memcpy(Xh, Xc, sizeof Xc);
-        }
-    return best > 0.0;
+    return optri_point_of_corrected(3, P + i, C + i, NULL, (const double(*)[2])xht, Xh, NULL) > 0.0;
 }
 
 /* The paper's projection (PAPER, NORMAL) as a point: corrected points,
- * their best-conditioned pair's intersection, polished.  *consistent says
- * whether the corrected points were the projections of one point (the
- * stacked constraints also vanish where the rays do not meet). */
+ * their best-conditioned pair's intersection (optri_point_of_corrected()).
+ * *consistent says whether the correction converged and its points were
+ * the projections of one point (the stacked constraints also vanish where
+ * the rays do not meet): optri_e_consistent(), the test of three views. */
 static double projection_point(int n, const double P[][3][4], const double C[][4],
                                const double (*T)[3][3][3], const double x[][2],
                                const optri_options_t *opt, double Xh[4], int *iters,
                                int *consistent)
 {
-    double xh[OPTRI_MAX_VIEWS][2], Xc[4];
+    double xh[OPTRI_MAX_VIEWS][2], E_corr;
     *consistent = 0;
     const optri_status_t st = optri_correctN(n, T, x, opt, xh, iters);
-    if (st == OPTRI_DEGENERATE)
+    if (st != OPTRI_OK && st != OPTRI_NOT_CONVERGED)
+        return INFINITY; /* it could not start (or n is out of its range) */
+    if (!(optri_point_of_corrected(n, P, C, x, (const double(*)[2])xh, Xh, &E_corr) > 0.0))
         return INFINITY;
-    double E_corr = 0.0, best = 0.0;
-    for (int k = 0; k < n; ++k)
-        E_corr += (x[k][0] - xh[k][0]) * (x[k][0] - xh[k][0]) +
-                  (x[k][1] - xh[k][1]) * (x[k][1] - xh[k][1]);
-    for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j) {
-            const double cond = optri_intersect2(P[i], C[i], P[j], xh[i], xh[j], Xc);
-            if (cond > best)
-                best = cond, memcpy(Xh, Xc, sizeof Xc);
-        }
-    if (!(best > 0.0))
-        return INFINITY;
-    /* The same test as for three views: the claimed E and that of X agree
-     * to 1e-6 relative or 1e-20 absolute (the rounding floor). */
     const double E = optri_reprojection_error(n, P, x, Xh);
-    *consistent = st == OPTRI_OK && E <= E_corr * (1.0 + 1e-6) + 1e-20;
+    *consistent = st == OPTRI_OK && optri_e_consistent(E_corr, E);
     return E;
 }
 
@@ -293,9 +277,7 @@ double optri_optimal_n(int n, const double P[][3][4], const double C[][4],
     for (int i = 0; i < n; ++i)
         if (C[i][3] != 0.0)
             ray_candidates(n, P, C, x, opt, i, &E, Xh, &rep->candidates);
-    /* 1e-9 relative (1e-20 absolute, the rounding floor): the threshold of
-     * the global-minimum tests. */
-    rep->beaten = !(E_primary <= E * (1.0 + 1e-9) + 1e-20);
+    rep->beaten = optri_e_beaten(E_primary, E);
     if (rep->beaten) {
         const double E1 = E;
         if (!projection && linear_point(n, P, x, Xs))
@@ -307,7 +289,7 @@ double optri_optimal_n(int n, const double P[][3][4], const double C[][4],
         for (int i = 0; i + 2 < n; ++i)
             if (triplet_point(P, C, x, i, opt, Xs))
                 consider(n, P, x, opt, Xs, &E, Xh, &rep->candidates);
-        rep->unsettled = !(E1 <= E * (1.0 + 1e-9) + 1e-20);
+        rep->unsettled = optri_e_beaten(E1, E);
     }
     if (!isfinite(E))
         return E;

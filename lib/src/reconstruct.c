@@ -1,7 +1,8 @@
 /*
- * reconstruct.c -- eq. 40 (homogeneous least squares), reprojection,
- * Gauss-Newton refinement of X, and cheirality (lib/doc/math.md, "The 3-D
- * point" and "Cheirality").
+ * reconstruct.c -- eq. 40 (homogeneous least squares), the point of
+ * corrected points, reprojection, Gauss-Newton refinement of X, and the
+ * depth votes of cheirality (lib/doc/math.md, "The 3-D point" and
+ * "Cheirality").
  */
 #include "reconstruct.h"
 
@@ -10,6 +11,7 @@
 
 #include "dense.h"
 #include "optri/svd.h"
+#include "tolerances.h"
 
 optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2], int normalize_rows,
                          double Xh[4])
@@ -41,7 +43,7 @@ optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2], int
         Xh[c] = sgn * V[c][3];
     /* If the two smallest singular values are equal (to rounding) the null
      * space is two-dimensional: the rays are one and the same line. */
-    if (!(S[2] > 64.0 * DBL_EPSILON * S[0]))
+    if (!(S[2] > OPTRI_DLT_TIE_ULPS * DBL_EPSILON * S[0]))
         return OPTRI_DEGENERATE;
     return st;
 }
@@ -249,10 +251,10 @@ void optri_refine_point(int n, const double P[][3][4], const double x[][2], doub
     }
 }
 
-optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign[],
-                                const double Xh[4])
+void optri_depth_votes(int n, const double P[][3][4], const double sign[], const double Xh[4],
+                       optri_depths_t *d)
 {
-    int pos = 0, neg = 0;
+    d->front = d->behind = d->flat = 0;
     for (int k = 0; k < n; ++k) {
         /* An affine camera (det M = 0: its last row is 0 0 0 p34) looks at
          * the world along parallel rays and puts nothing behind itself; a
@@ -262,14 +264,42 @@ optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign
             continue;
         const double *r = P[k][2];
         const double w = r[0] * Xh[0] + r[1] * Xh[1] + r[2] * Xh[2] + r[3] * Xh[3];
-        if (!(w != 0.0) || !isfinite(w))
-            return OPTRI_DEGENERATE; /* on the principal plane: at infinity in that image */
+        if (!(w != 0.0) || !isfinite(w)) {
+            d->flat = 1; /* on the principal plane: at infinity in that image */
+            return;
+        }
         /* A homogeneous point with Xh[3] < 0 is the same point as -Xh. */
         const double depth = sign[k] * w * (Xh[3] < 0.0 ? -1.0 : 1.0);
         if (depth > 0.0)
-            ++pos;
+            ++d->front;
         else
-            ++neg;
+            ++d->behind;
     }
-    return (pos && neg) ? OPTRI_BEHIND_CAMERA : OPTRI_OK;
+}
+
+double optri_point_of_corrected(int n, const double P[][3][4], const double C[][4],
+                                const double x[][2], const double xh[][2], double Xh[4],
+                                double *E_claimed)
+{
+    if (E_claimed) {
+        double E = 0.0;
+        for (int k = 0; k < n; ++k)
+            E += (x[k][0] - xh[k][0]) * (x[k][0] - xh[k][0]) +
+                 (x[k][1] - xh[k][1]) * (x[k][1] - xh[k][1]);
+        *E_claimed = E;
+    }
+    /* Consistent points: any two rays meet at X.  The best-conditioned
+     * pair carries the least of the points' rounding into X. */
+    double best = 0.0;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            double Xc[4];
+            const double c = optri_intersect2(P[i], C[i], P[j], xh[i], xh[j], Xc);
+            if (c > best) {
+                best = c;
+                for (int m = 0; m < 4; ++m)
+                    Xh[m] = Xc[m];
+            }
+        }
+    return best;
 }

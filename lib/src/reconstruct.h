@@ -99,17 +99,32 @@ void optri_refine_point(int n, const double P[][3][4], const double x[][2], doub
                         double *E);
 
 /*
- * Cheirality of Xh over n views: OPTRI_OK when every depth
- * sign_k * (P_k^3 . Xh) that has a sign has the same one (all positive, or
- * all negative: lib/doc/math.md, "Cheirality"), OPTRI_BEHIND_CAMERA when
- * they disagree, OPTRI_DEGENERATE when a depth is exactly zero away from
- * the camera's centre (the point is at infinity in that image) or not
- * finite.  Views without a depth sign do not vote: affine cameras
- * (sign_k = 0), and views whose centre the point sits at
- * (optri_at_centre()).  With no vote at all the point is OK.  Any n.
+ * The depth votes of Xh over n views (lib/doc/math.md, "Cheirality"): the
+ * depth of view k is sign_k * (P_k^3 . Xh), for Xh and -Xh alike.  Counts
+ * the views in front (depth > 0) and behind (< 0); flat is 1 when a view
+ * has a depth of exactly zero away from its centre (the point is at
+ * infinity in that image) or a non-finite one, and the count stops there.
+ * Views without a depth sign do not vote: affine cameras (sign_k = 0), and
+ * views whose centre the point sits at (optri_at_centre()).  Any n.  What
+ * the votes mean is point_status.c's.
  */
-optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign[],
-                                const double Xh[4]);
+typedef struct optri_depths {
+    int front, behind, flat;
+} optri_depths_t;
+void optri_depth_votes(int n, const double P[][3][4], const double sign[], const double Xh[4],
+                       optri_depths_t *d);
+
+/*
+ * The 3-D point that corrected points xh (n views, consistent: their rays
+ * meet) define: the intersection of their best-conditioned pair of rays
+ * (optri_intersect2()), in closed form rather than an SVD of all 2n rows.
+ * Unless E_claimed is NULL, *E_claimed is the correction's own error
+ * sum_k ||x_k - xh_k||^2 (x may be NULL then).  Returns the sine of that
+ * pair's angle; 0, with Xh untouched, when no pair fixes a point.
+ */
+double optri_point_of_corrected(int n, const double P[][3][4], const double C[][4],
+                                const double x[][2], const double xh[][2], double Xh[4],
+                                double *E_claimed);
 
 #ifdef __cplusplus
 }

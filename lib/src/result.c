@@ -1,13 +1,15 @@
 /*
  * result.c -- finishing a per-point result (result.h): the homogeneous
- * convention, the projections and the error, and the checks that every
- * method's point goes through (lib/doc/math.md, "Finishing a result").
+ * convention, the projections and the error, and what they show of the
+ * point, for its status (point_status.c; lib/doc/math.md, "Finishing a
+ * result").
  */
 #include "result.h"
 
 #include <math.h>
 
 #include "reconstruct.h"
+#include "tolerances.h"
 
 optri_status_t optri_track_gather(const optri_rig_t *rig, const double x_pix[][2],
                                   const uint32_t *mask, optri_track_t *trk)
@@ -104,11 +106,10 @@ void optri_result_from_point(const optri_point_t *pt, optri_result_t *res)
     res->views = pt->views;
 }
 
-/* A point whose distance from camera 0 exceeds 1e10 baselines subtends a
- * parallax below 1e-10 rad: at infinity to working precision, the rays are
- * parallel and the depth is not determined.  (Far points that noise pushes
- * towards infinity stay well inside this: their parallax is of the order of
- * the noise, ~1e-3 rad.)  Xh is unit norm. */
+/* A point whose distance from camera 0 exceeds 1 / OPTRI_MIN_PARALLAX
+ * (1e10) baselines subtends a parallax below OPTRI_MIN_PARALLAX: at
+ * infinity to working precision, the rays are parallel and the depth is
+ * not determined (tolerances.h).  Xh is unit norm. */
 static int at_infinity(const optri_rig_t *rig, const double Xh[4])
 {
     if (Xh[3] == 0.0)
@@ -122,7 +123,7 @@ static int at_infinity(const optri_rig_t *rig, const double Xh[4])
         d2 += d * d;
     }
     /* |X - C0| = sqrt(d2) / |w C0[3]|, compared without dividing. */
-    return fabs(Xh[3] * C0[3]) * 1e10 * rig->baseline < sqrt(d2);
+    return fabs(Xh[3] * C0[3]) * (1.0 / OPTRI_MIN_PARALLAX) * rig->baseline < sqrt(d2);
 }
 
 /* Scale Xh to unit norm (a zero vector is left alone). */
@@ -155,8 +156,9 @@ static void orient_direction(const optri_rig_t *rig, double Xh[4])
 }
 
 optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *trk,
-                                  const double Xh_in[4], const double xh[][2], optri_status_t st,
-                                  optri_point_t *pt, double (*x_corr)[2])
+                                  const double Xh_in[4], const double xh[][2],
+                                  const optri_point_facts_t *facts, optri_point_t *pt,
+                                  double (*x_corr)[2])
 {
     const int n = trk->n;
     double Xh[4] = {Xh_in[0], Xh_in[1], Xh_in[2], Xh_in[3]};
@@ -182,9 +184,9 @@ optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *t
     /* Next to a camera centre the point's own rounding, divided by a tiny
      * depth, spoils its projections -- in that view, and through the
      * intersection that put it there, in the others -- and a point the
-     * rays do not determine (st degenerate) is any point of a line: the
-     * correction's points are then the answer in every view. */
-    int from_xh = xh && st == OPTRI_DEGENERATE;
+     * rays do not determine is any point of a line: the correction's
+     * points are then the answer in every view. */
+    int from_xh = xh && !optri_point_determined(facts);
     int centre[OPTRI_TRACK_VIEWS];
     for (int m = 0; m < n; ++m) {
         centre[m] = optri_centre_class(trk->P[m], Xh);
@@ -206,18 +208,17 @@ optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *t
         if (x_corr)
             x_corr[trk->idx[m]][0] = u[0], x_corr[trk->idx[m]][1] = u[1];
     }
-    if (st == OPTRI_OK) {
-        if (!isfinite(pt->err_px2))
-            st = OPTRI_DEGENERATE;
-        else if (rig->projective)
-            ; /* a projective frame has no depth to check */
-        else if (infinite || !isfinite(pt->X_world[0]) || !isfinite(pt->X_world[1]) ||
-                 !isfinite(pt->X_world[2]))
-            st = OPTRI_DEGENERATE;
-        else
-            st = optri_cheirality(n, trk->P, trk->depth_sign, Xh);
-    }
-    pt->status = st;
+    /* What the outputs show, for the one decision (point_status.c).  A
+     * projective frame has neither depth signs nor infinity. */
+    optri_point_facts_t f = *facts;
+    f.projective = rig->projective;
+    f.err_px2 = pt->err_px2;
+    f.at_infinity = infinite;
+    f.X_finite =
+        isfinite(pt->X_world[0]) && isfinite(pt->X_world[1]) && isfinite(pt->X_world[2]);
+    if (!rig->projective)
+        optri_depth_votes(n, trk->P, trk->depth_sign, Xh, &f.depths);
+    pt->status = optri_point_status(&f);
     pt->views = trk->views;
-    return st;
+    return pt->status;
 }

@@ -1,13 +1,15 @@
 /*
  * result.h (internal) -- the views one point was seen in (a track), and
  * writing its result: the one place that turns a homogeneous point into the
- * outputs and folds the checks every method shares (finite, at infinity,
- * cheirality) into its status.  lib/doc/math.md, "Finishing a result".
+ * outputs, measures what they show (finite, at infinity, depth signs) and
+ * has the point's status decided from all its facts (point_status.h).
+ * lib/doc/math.md, "Finishing a result".
  */
 #ifndef OPTRI_SRC_RESULT_H
 #define OPTRI_SRC_RESULT_H
 
 #include "optri/optri.h"
+#include "point_status.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -76,18 +78,19 @@ void optri_point_fill_nan(optri_point_t *pt, optri_status_t st, int n_views, dou
  * are the projections of X_h -- exact in the cameras, where a correction's
  * points are exact only to the rounding of F or T -- unless X_h is near a
  * camera's centre (optri_near_centre()), where projecting divides its
- * rounding by a small depth, or st is OPTRI_DEGENERATE (X_h is one point of
- * a line): then they are xh (f0-scaled, in track order: the correction that
- * gave Xh, when it is the answer), or without one, in a view whose centre
- * X_h is at (optri_at_centre()), the observation.  When st is OPTRI_OK it
- * becomes OPTRI_DEGENERATE for a point that is not finite or at infinity,
- * else the cheirality verdict over the observed views; other statuses are
- * kept.  pt->iterations is not written.  Returns the final status (also in
- * pt->status).
+ * rounding by a small depth, or the facts say the point is not determined
+ * (optri_point_determined(): X_h is one point of a line): then they are xh
+ * (f0-scaled, in track order: the correction that gave Xh, when it is the
+ * answer), or without one, in a view whose centre X_h is at
+ * (optri_at_centre()), the observation.  The status is
+ * optri_point_status() of *facts (what the method found) completed with
+ * what the outputs show.  pt->iterations is not written.  Returns the
+ * status (also in pt->status).
  */
 optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *trk,
-                                  const double Xh[4], const double xh[][2], optri_status_t st,
-                                  optri_point_t *pt, double (*x_corr)[2]);
+                                  const double Xh[4], const double xh[][2],
+                                  const optri_point_facts_t *facts, optri_point_t *pt,
+                                  double (*x_corr)[2]);
 
 /* The classic per-point struct: NaN fill from view `from` on, and the copy
  * of a finished point into it. */

@@ -2,11 +2,11 @@
  * triangulate.c -- the per-point policy: which views the point has, which
  * correction serves them, the 3-D point from the corrected points, and the
  * safeguards the paper does not describe -- verify the projection, rescue a
- * doubtful one from other candidates, flag what could not be settled
- * (lib/doc/math.md, "Safeguards").  The maths is elsewhere: correct2.c and
- * correct3.c (corrections), optimalN.c (four views and more),
- * reconstruct.c (points from rays, polish, cheirality), result.c (tracks
- * and outputs).
+ * doubtful one from other candidates, and gather the facts that decide the
+ * point's status (lib/doc/math.md, "Safeguards"; the status itself is
+ * point_status.c's).  The maths is elsewhere: correct2.c and correct3.c
+ * (corrections), optimalN.c (four views and more), reconstruct.c (points
+ * from rays, polish, depth signs), result.c (tracks and outputs).
  */
 #include <math.h>
 #include <string.h>
@@ -15,8 +15,10 @@
 #include "optimalN.h"
 #include "optri/geometry.h"
 #include "optri/optri.h"
+#include "point_status.h"
 #include "reconstruct.h"
 #include "result.h"
+#include "tolerances.h"
 #include "triangulate.h"
 
 /* A correction that stopped within this many iterations is at its fixed
@@ -26,44 +28,21 @@
  * than the 1e-9 promised, so its point is polished (point_from_corrected). */
 #define SETTLED_ITERATIONS 6
 
-/* Rays that meet at an angle below this (optri_intersect2()) fix no point
- * to working precision: the depth along them is then as free as that of a
- * point beyond 1e10 baselines (result.c, at infinity).  Two rays on the
- * line of their centres -- both points on their epipoles -- are the extreme
- * case. */
-#define UNDETERMINED_RAYS 1e-10
-
-/* E (normalised) at which a noise-free point stops: 1e-20 is 1e-14 px^2
- * at f0 = 600, the rounding floor of a corrected point.  Comparisons of E
- * allow it so that exact data do not look inconsistent. */
-#define E_ROUNDING_FLOOR 1e-20
-
-/* Best 3-D point for the corrected points xh (normalised): eq. 40 on the
- * corrected points, then a Gauss-Newton polish of X.  Returns E (normalised)
- * of the point, whether the corrected points were consistent, i.e. the
- * reprojections of X -- the trilinear iteration can converge onto a
- * spurious component of the variety where all nine F_pq vanish but the rays
- * do not meet (lib/doc/math.md, "Safeguards") -- and in *cond how well the
- * best pair of rays fixes X (UNDETERMINED_RAYS). */
+/* Best 3-D point for the corrected points xh (normalised): their
+ * best-conditioned pair of rays (optri_point_of_corrected()), or eq. 40 on
+ * them if no pair fixes X, then a Gauss-Newton polish of X.  Returns E
+ * (normalised) of the point, whether the corrected points were consistent,
+ * i.e. the reprojections of X -- the trilinear iteration can converge onto
+ * a spurious component of the variety where all nine F_pq vanish but the
+ * rays do not meet (lib/doc/math.md, "Safeguards") -- and in *cond how well
+ * the best pair of rays fixes X (OPTRI_MIN_PARALLAX). */
 static double point_from_corrected(const optri_track_t *trk, const double xh[][2], int settled,
                                    double Xh[4], int *consistent, double *cond)
 {
     const int n = trk->n;
     const double(*xn)[2] = (const double(*)[2])trk->xn;
-    double E_corr = 0.0;
-    for (int k = 0; k < n; ++k)
-        E_corr += (xn[k][0] - xh[k][0]) * (xn[k][0] - xh[k][0]) +
-                  (xn[k][1] - xh[k][1]) * (xn[k][1] - xh[k][1]);
-    /* Consistent points: any two rays meet at X.  Use the best conditioned
-     * pair, in closed form, rather than an SVD of all 2n rows. */
-    double best = 0.0;
-    for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j) {
-            double Xc[4];
-            const double c = optri_intersect2(trk->P[i], trk->C[i], trk->P[j], xh[i], xh[j], Xc);
-            if (c > best)
-                best = c, memcpy(Xh, Xc, sizeof Xc);
-        }
+    double E_corr;
+    const double best = optri_point_of_corrected(n, trk->P, trk->C, xn, xh, Xh, &E_corr);
     if (!(best > 0.0))
         optri_dlt(n, trk->P, xh, 1, Xh);
     *cond = best;
@@ -76,12 +55,11 @@ static double point_from_corrected(const optri_track_t *trk, const double xh[][2
         return E_corr;
     }
     double E = optri_reprojection_error(n, trk->P, xn, Xh);
-    /* Consistency: the claimed E and the E of X agree to 1e-6 relative, or
-     * to the rounding floor of a noise-free point.  Two views need no check:
-     * the epipolar constraint is exactly the condition that the two rays
-     * meet (and where X sits at a camera centre, E of X is that camera's
+    /* Consistency (optri_e_consistent()).  Two views need no check: the
+     * epipolar constraint is exactly the condition that the two rays meet
+     * (and where X sits at a camera centre, E of X is that camera's
      * rounding, while the corrected points are exact). */
-    *consistent = n == 2 || E <= E_corr * (1.0 + 1e-6) + E_ROUNDING_FLOOR;
+    *consistent = n == 2 || optri_e_consistent(E_corr, E);
     /* Two views need no polish once their correction has converged: the
      * intersection puts X on ray 0 and on a plane of ray 1 exactly
      * (optri_intersect2()), and the epipolar constraint puts the rest of
@@ -96,7 +74,7 @@ static double point_from_corrected(const optri_track_t *trk, const double xh[][2
 }
 
 /* How well the rays of the point Xh's corrected points fix it, for the one
- * question asked of it, cond > UNDETERMINED_RAYS: the conditioning of the
+ * question asked of it, cond > OPTRI_MIN_PARALLAX: the conditioning of the
  * first pair of rays above that (so that a point the first pair fixes
  * costs two projections and one intersection, not the n (n - 1) / 2 of
  * every pair), else the best pair's.  A view whose centre Xh is at
@@ -126,7 +104,7 @@ static double rays_cond(const optri_rig_t *rig, const optri_track_t *trk, const 
             const double c = optri_intersect2(trk->P[i], trk->C[i], trk->P[j], u[i], u[j], Xc);
             if (c > best)
                 best = c;
-            if (best > UNDETERMINED_RAYS)
+            if (best > OPTRI_MIN_PARALLAX)
                 return best;
         }
     return best;
@@ -180,10 +158,37 @@ static int near_baseline(const optri_track_t *trk, const double Xh[4])
     return 0;
 }
 
-/* Two or three views with distinct centres: the paper's correction. */
+/* The rescue of a doubtful three-view projection (lib/doc/math.md,
+ * "Safeguards"): the linear solution and the optimum of every view pair,
+ * each polished on all the views.  The best of them replaces Xh and *E
+ * when it is lower; returns whether one was. */
+static int rescue_3(const optri_rig_t *rig, const optri_track_t *trk, const optri_options_t *opt,
+                    double Xh[4], double *E)
+{
+    const int n = trk->n;
+    const double(*xn)[2] = (const double(*)[2])trk->xn;
+    int replaced = 0;
+    double Xc[4];
+    optri_dlt(n, trk->P, xn, 1, Xc);
+    double Ec = optri_reprojection_error(n, trk->P, xn, Xc);
+    optri_refine_point(n, trk->P, xn, Xc, &Ec);
+    if (Ec < *E)
+        *E = Ec, memcpy(Xh, Xc, sizeof Xc), replaced = 1;
+    for (int j = 1; j < n; ++j)
+        for (int i = 0; i < j; ++i) {
+            Ec = candidate_pair(rig, trk, opt, i, j, Xc);
+            if (Ec < *E)
+                *E = Ec, memcpy(Xh, Xc, sizeof Xc), replaced = 1;
+        }
+    return replaced;
+}
+
+/* Two or three views with distinct centres: the paper's correction.  *f
+ * holds what the rig and the track say; the rest of the facts are
+ * gathered here. */
 static optri_status_t triangulate_23(const optri_rig_t *rig, const optri_track_t *trk,
-                                     const optri_options_t *opt, optri_point_t *pt,
-                                     double (*x_corr)[2])
+                                     const optri_options_t *opt, optri_point_facts_t *f,
+                                     optri_point_t *pt, double (*x_corr)[2])
 {
     const int n = trk->n;
     const double(*xn)[2] = (const double(*)[2])trk->xn;
@@ -204,7 +209,10 @@ static optri_status_t triangulate_23(const optri_rig_t *rig, const optri_track_t
         }
         st = optri_correct3(Tt, xn, opt, xh, &iters);
     }
-    int consistent = 0;
+    /* st is what the correction says of its own run: OPTRI_OK (stopped by
+     * its rule), OPTRI_NOT_CONVERGED (its cap), OPTRI_DEGENERATE (it could
+     * not start: the data sit where the variety is singular, off it). */
+    int consistent = 0, beaten = 0;
     double E = INFINITY, cond = 0.0;
     if (st != OPTRI_DEGENERATE)
         E = point_from_corrected(trk, (const double(*)[2])xh,
@@ -219,56 +227,32 @@ static optri_status_t triangulate_23(const optri_rig_t *rig, const optri_track_t
     int answer_is_correction = n == 2 && st == OPTRI_OK;
     if (n == 3 && (st != OPTRI_OK || !consistent || near_baseline(trk, Xh))) {
         /* The projection did not settle, or may have settled in a local
-         * minimum (lib/doc/math.md, "Safeguards"): compare with the linear
-         * solution and the optimum of every view pair, each polished on all
-         * the views, and keep the best.  If one of them beats the
-         * projection, the projection failed: say so. */
+         * minimum: keep the best of it and the other candidates, and say
+         * whether one of them beat it. */
         const double E_proj = E;
-        int replaced = 0;
-        double Xc[4];
-        optri_dlt(n, trk->P, xn, 1, Xc);
-        double Ec = optri_reprojection_error(n, trk->P, xn, Xc);
-        optri_refine_point(n, trk->P, xn, Xc, &Ec);
-        if (Ec < E)
-            E = Ec, memcpy(Xh, Xc, sizeof Xc), replaced = 1;
-        for (int j = 1; j < n; ++j)
-            for (int i = 0; i < j; ++i) {
-                Ec = candidate_pair(rig, trk, opt, i, j, Xc);
-                if (Ec < E)
-                    E = Ec, memcpy(Xh, Xc, sizeof Xc), replaced = 1;
-            }
-        /* A correction that could not start (its Jacobian lost rank: the
-         * points sit where the variety is singular, off it) leaves the
-         * candidates to answer, and the status says the projection did not
-         * run. */
-        if (st == OPTRI_DEGENERATE && isfinite(E))
-            st = OPTRI_NOT_CONVERGED;
-        if (st == OPTRI_OK && (!consistent || E < E_proj * (1.0 - 1e-9) - E_ROUNDING_FLOOR))
-            st = OPTRI_NOT_CONVERGED;
-        if (replaced) {
+        if (rescue_3(rig, trk, opt, Xh, &E)) {
             cond = rays_cond(rig, trk, Xh);
             answer_is_correction = 0;
         }
+        beaten = optri_e_beaten(E_proj, E);
     }
-    if (!isfinite(E)) {
-        /* Degenerate correction: report the linear point for what it is. */
-        optri_dlt(n, trk->P, xn, 1, Xh);
-        st = OPTRI_DEGENERATE;
-    } else if (!(cond > UNDETERMINED_RAYS)) {
-        /* The data do not determine the point: every pair of rays is one
-         * line to working precision (lib/doc/math.md, "Degenerate"). */
-        st = OPTRI_DEGENERATE;
-    }
+    f->found = isfinite(E);
+    if (!f->found)
+        optri_dlt(n, trk->P, xn, 1, Xh); /* the linear point, for what it is */
+    f->rays_measured = 1;
+    f->rays_cond = cond;
+    f->capped = st == OPTRI_NOT_CONVERGED;
+    f->primary_failed = st == OPTRI_DEGENERATE || !consistent || beaten;
     pt->iterations = iters;
     return optri_point_finish(rig, trk, Xh, answer_is_correction ? (const double(*)[2])xh : NULL,
-                              st, pt, x_corr);
+                              f, pt, x_corr);
 }
 
 /* Four views or more, or three with two centres in common: the n-view
- * optimum (optimalN.c), whose report decides the status. */
+ * optimum (optimalN.c), whose report holds the facts of its search. */
 static optri_status_t triangulate_n(const optri_rig_t *rig, const optri_track_t *trk,
-                                    const optri_options_t *opt, optri_point_t *pt,
-                                    double (*x_corr)[2])
+                                    const optri_options_t *opt, optri_point_facts_t *f,
+                                    optri_point_t *pt, double (*x_corr)[2])
 {
     const int n = trk->n;
     const double(*xn)[2] = (const double(*)[2])trk->xn;
@@ -290,19 +274,58 @@ static optri_status_t triangulate_n(const optri_rig_t *rig, const optri_track_t 
     }
     optri_nview_report_t rep;
     const double E = optri_optimal_n(n, trk->P, trk->C, Tn, xn, opt, Xh, &rep);
-    optri_status_t st = OPTRI_OK;
-    if (!isfinite(E)) {
-        optri_dlt(n, trk->P, xn, 1, Xh);
-        st = OPTRI_DEGENERATE;
-    } else if (!(rays_cond(rig, trk, Xh) > UNDETERMINED_RAYS)) {
-        /* The same rule as for two and three views: degenerate when the
-         * data do not determine the point (every ray is one line). */
-        st = OPTRI_DEGENERATE;
-    } else if (rep.unsettled || !rep.stationary) {
-        st = OPTRI_NOT_CONVERGED;
-    }
+    f->found = isfinite(E);
+    if (!f->found)
+        optri_dlt(n, trk->P, xn, 1, Xh); /* the linear point, for what it is */
+    f->rays_measured = 1;
+    f->rays_cond = f->found ? rays_cond(rig, trk, Xh) : 0.0;
+    f->capped = !rep.stationary;
+    f->primary_failed = rep.beaten;
+    /* The wider candidate set runs whenever the primary was beaten. */
+    f->confirmed = rep.beaten && !rep.unsettled;
     pt->iterations = rep.iterations;
-    return optri_point_finish(rig, trk, Xh, NULL, st, pt, x_corr);
+    return optri_point_finish(rig, trk, Xh, NULL, f, pt, x_corr);
+}
+
+/* The DLT on the pixels, with the matrices as given up to one common power
+ * of two (the rows weigh each view by its matrix's scale: this is
+ * cv::triangulatePoints); on a degenerate rig or track, also the answer of
+ * the optimal method, reported for what it is. */
+static optri_status_t triangulate_linear(const optri_rig_t *rig, const optri_track_t *trk,
+                                         optri_point_facts_t *f, optri_point_t *pt,
+                                         double (*x_corr)[2])
+{
+    double Xh[4], Pp[OPTRI_MAX_VIEWS][3][4];
+    const int nv = trk->n < OPTRI_MAX_VIEWS ? trk->n : OPTRI_MAX_VIEWS; /* (as in rays_cond()) */
+    int e_max = rig->P_exp[trk->idx[0]];
+    for (int m = 1; m < nv; ++m)
+        if (rig->P_exp[trk->idx[m]] > e_max)
+            e_max = rig->P_exp[trk->idx[m]];
+    int rescale = 0;
+    for (int m = 0; m < nv; ++m)
+        rescale = rescale || rig->P_exp[trk->idx[m]] != e_max;
+    const double(*P_lin)[3][4] = (const double(*)[3][4])rig->P_pix;
+    if (!trk->full || rescale) {
+        for (int m = 0; m < nv; ++m) {
+            const int d = rig->P_exp[trk->idx[m]] - e_max;
+            if (d == 0)
+                memcpy(Pp[m], rig->P_pix[trk->idx[m]], sizeof Pp[m]);
+            else
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 4; ++c)
+                        Pp[m][r][c] = ldexp(rig->P_pix[trk->idx[m]][r][c], d);
+        }
+        P_lin = (const double(*)[3][4])Pp;
+    }
+    /* What the DLT says of its run: OPTRI_NOT_CONVERGED (the SVD's sweep
+     * cap), OPTRI_DEGENERATE (its null space is a line), an error (no
+     * point). */
+    const optri_status_t lin = optri_dlt(trk->n, P_lin, (const double(*)[2])trk->x_pix, 0, Xh);
+    f->found = lin >= 0;
+    f->dlt_line = lin == OPTRI_DEGENERATE;
+    f->capped = lin == OPTRI_NOT_CONVERGED;
+    pt->iterations = 0;
+    return optri_point_finish(rig, trk, Xh, NULL, f, pt, x_corr);
 }
 
 optri_status_t optri_point_triangulate(const optri_rig_t *rig, const optri_options_t *opt,
@@ -316,45 +339,14 @@ optri_status_t optri_point_triangulate(const optri_rig_t *rig, const optri_optio
         return st;
     }
     /* A point seen from one centre only is not determined, whatever the
-     * method (its rays meet only there). */
+     * method (its rays meet only there): the linear point stands for it. */
     const int centres = optri_track_centres(rig, &trk);
-    if (opt->method == OPTRI_METHOD_LINEAR || support == OPTRI_DEGENERATE || centres < 2) {
-        /* The DLT on the pixels, with the matrices as given up to one
-         * common power of two (the rows weigh each view by its matrix's
-         * scale: this is cv::triangulatePoints); on a degenerate rig or
-         * track, also the answer of the optimal method, reported for what
-         * it is. */
-        double Xh[4], Pp[OPTRI_MAX_VIEWS][3][4];
-        const int nv = trk.n < OPTRI_MAX_VIEWS ? trk.n : OPTRI_MAX_VIEWS; /* (as in rays_cond()) */
-        int e_max = rig->P_exp[trk.idx[0]];
-        for (int m = 1; m < nv; ++m)
-            if (rig->P_exp[trk.idx[m]] > e_max)
-                e_max = rig->P_exp[trk.idx[m]];
-        int rescale = 0;
-        for (int m = 0; m < nv; ++m)
-            rescale = rescale || rig->P_exp[trk.idx[m]] != e_max;
-        const double(*P_lin)[3][4] = (const double(*)[3][4])rig->P_pix;
-        if (!trk.full || rescale) {
-            for (int m = 0; m < nv; ++m) {
-                const int d = rig->P_exp[trk.idx[m]] - e_max;
-                if (d == 0)
-                    memcpy(Pp[m], rig->P_pix[trk.idx[m]], sizeof Pp[m]);
-                else
-                    for (int r = 0; r < 3; ++r)
-                        for (int c = 0; c < 4; ++c)
-                            Pp[m][r][c] = ldexp(rig->P_pix[trk.idx[m]][r][c], d);
-            }
-            P_lin = (const double(*)[3][4])Pp;
-        }
-        const optri_status_t lin = optri_dlt(trk.n, P_lin, (const double(*)[2])trk.x_pix, 0, Xh);
-        st = support == OPTRI_DEGENERATE || centres < 2 ? OPTRI_DEGENERATE
-                                                        : (lin < 0 ? OPTRI_DEGENERATE : lin);
-        pt->iterations = 0;
-        return optri_point_finish(rig, &trk, Xh, NULL, st, pt, x_corr);
-    }
+    optri_point_facts_t f = optri_point_facts_init(support != OPTRI_DEGENERATE, centres);
+    if (opt->method == OPTRI_METHOD_LINEAR || !optri_point_views_fix(&f))
+        return triangulate_linear(rig, &trk, &f, pt, x_corr);
     if (trk.n <= 3 && centres == trk.n)
-        return triangulate_23(rig, &trk, opt, pt, x_corr);
-    return triangulate_n(rig, &trk, opt, pt, x_corr);
+        return triangulate_23(rig, &trk, opt, &f, pt, x_corr);
+    return triangulate_n(rig, &trk, opt, &f, pt, x_corr);
 }
 
 optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const optri_options_t *opt,

@@ -1,7 +1,9 @@
 /*
  * reconstruct_test.cpp -- lib/src/reconstruct.c: the 3-D point from image
  * points (eq. 40 by SVD, and the closed-form two-ray intersection), the
- * projection and its error, the Gauss-Newton polish, and cheirality.
+ * projection and its error, the Gauss-Newton polish, and the depth votes
+ * of cheirality (optri_depth_votes(), read by point_status.c's
+ * optri_cheirality()).
  * Oracles: Eigen's JacobiSVD DLT (camera.cpp), cv::triangulatePoints, the
  * multi-start Levenberg-Marquardt minimiser (lm_oracle.cpp).
  */
@@ -14,6 +16,7 @@
 
 #include "camera.h"
 #include "lm_oracle.h"
+#include "point_status.h"
 #include "random.h"
 #include "reconstruct.h"
 #include "scenes.h"

@@ -3,7 +3,8 @@
  * scale and sign of the homogeneous vector it comes as: unit norm with
  * w >= 0, a point at infinity as (d, 0) with d in front of the cameras,
  * projections and error computed here with Eigen, and the status checks
- * every method shares.
+ * every method shares (what the outputs show, added to what the method
+ * reported: point_status.c).
  */
 #include <cmath>
 #include <vector>
@@ -39,6 +40,19 @@ optri_rig_t rig_of(const std::vector<Mat34> &P)
     return rig;
 }
 
+// What a method reports of a point it would call st: OPTRI_OK (settled,
+// its rays fix the point), OPTRI_NOT_CONVERGED (its iteration hit the
+// cap), OPTRI_DEGENERATE (its rays are one line).
+optri_point_facts_t facts_of(optri_status_t st, const optri_rig_t &rig, const optri_track_t &trk)
+{
+    optri_point_facts_t f = optri_point_facts_init(1, optri_track_centres(&rig, &trk));
+    f.found = 1;
+    f.rays_measured = 1;
+    f.rays_cond = st == OPTRI_DEGENERATE ? 0.0 : 1.0;
+    f.capped = st == OPTRI_NOT_CONVERGED;
+    return f;
+}
+
 // The track of every view, the point finished into the per-point struct,
 // as the batch does it.
 optri_result_t finish(const optri_rig_t &rig, const Points2 &x, const Eigen::Vector4d &Xh,
@@ -52,7 +66,8 @@ optri_result_t finish(const optri_rig_t &rig, const Points2 &x, const Eigen::Vec
     optri_result_t r;
     optri_result_fill_nan(&r, OPTRI_OK, rig.n_views);
     optri_point_t pt;
-    optri_point_finish(&rig, &trk, Xa, NULL, st, &pt, r.x_corr_pix);
+    const optri_point_facts_t f = facts_of(st, rig, trk);
+    optri_point_finish(&rig, &trk, Xa, NULL, &f, &pt, r.x_corr_pix);
     optri_result_from_point(&pt, &r);
     return r;
 }
