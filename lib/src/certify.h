@@ -17,6 +17,10 @@
 
 #include "optri/optri.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /*
  * Is Xh the global minimum over all of projective 3-space (points behind
  * cameras and at infinity included) of E(X) = sum_k ||x_k - pi(P_k X)||^2?
@@ -31,5 +35,9 @@
  */
 int optri_certify_global_min(int n, const double P[][3][4], const double x[][2],
                              const double Xh[4]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -179,32 +179,39 @@ OracleResult lm_oracle(const std::vector<Mat34> &P_world, const Points2 &x)
     best.E = kInf;
     best.Xh = Eigen::Vector4d::Constant(std::numeric_limits<double>::quiet_NaN());
     best.starts = 0;
-    std::vector<double> minima;
+    std::vector<LocalMinimum> minima;
     for (Eigen::Vector4d Xh : starts) {
         ++best.starts;
         double E = lm_local(P, x, Xh);
         if (!std::isfinite(E))
             continue;
-        minima.push_back(E);
+        minima.push_back({E, Xh});
         if (E < best.E) {
             best.E = E;
             best.Xh = Xh;
         }
     }
-    std::sort(minima.begin(), minima.end());
+    std::stable_sort(minima.begin(), minima.end(),
+                     [](const LocalMinimum &a, const LocalMinimum &b) { return a.E < b.E; });
+    // Back to the world frame (unit norm, w >= 0); E measured there.
+    auto to_world = [&](const Eigen::Vector4d &Xn) {
+        Eigen::Vector4d Xw = H * Xn;
+        Xw /= Xw.norm();
+        return Xw(3) < 0.0 ? Eigen::Vector4d(-Xw) : Xw;
+    };
     best.distinct_minima = 0;
     for (size_t i = 0; i < minima.size(); ++i)
-        if (i == 0 || minima[i] > minima[i - 1] * (1.0 + 1e-6))
+        if (i == 0 || minima[i].E > minima[i - 1].E * (1.0 + 1e-6)) {
             ++best.distinct_minima;
+            const Eigen::Vector4d Xw = to_world(minima[i].Xh);
+            best.minima.push_back({error_at(P_world, x, Xw), Xw});
+        }
 
-    // Back to the world frame; report E measured there.
-    Eigen::Vector4d Xw = H * best.Xh;
-    best.Xh = Xw / Xw.norm();
-    if (best.Xh(3) < 0.0)
-        best.Xh = -best.Xh;
-    best.X = best.Xh.head<3>() / best.Xh(3);
-    if (std::isfinite(best.E))
+    if (std::isfinite(best.E)) {
+        best.Xh = to_world(best.Xh);
         best.E = error_at(P_world, x, best.Xh);
+    }
+    best.X = best.Xh.head<3>() / best.Xh(3);
     return best;
 }
 

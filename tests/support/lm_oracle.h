@@ -25,12 +25,20 @@
 namespace optri_test
 {
 
+/* One local minimum the starts reached. */
+struct LocalMinimum {
+    double E;           // pixels^2
+    Eigen::Vector4d Xh; // homogeneous, unit norm, Xh(3) >= 0, world frame
+};
+
 struct OracleResult {
     double E;            // smallest reprojection error found, pixels^2
     Eigen::Vector4d Xh;  // its point, homogeneous, unit norm, world frame
     Eigen::Vector3d X;   // Xh dehomogenised (huge when Xh is near infinity)
     int starts;          // number of LM runs
     int distinct_minima; // local minima found whose E differ by > 1e-6 relative
+    std::vector<LocalMinimum> minima; // one of each of those, E ascending
+                                      // (minima[0] is the best)
 };
 
 /* The multi-start minimisation described above, for any number (>= 2) of

@@ -68,6 +68,14 @@ inline const char *solver_name(optri_solver_t s)
     return "?";
 }
 
+/* Pixels in the rig's normalised units (x / f0), as its internal solvers
+ * take them with rig.P. */
+inline void normalised_points(const optri_rig_t &rig, const Points2 &x, double out[][2])
+{
+    for (size_t k = 0; k < x.size(); ++k)
+        out[k][0] = x[k].x() / rig.f0, out[k][1] = x[k].y() / rig.f0;
+}
+
 inline Eigen::Vector3d result_point(const optri_result_t &r)
 {
     return Eigen::Vector3d(r.X_world[0], r.X_world[1], r.X_world[2]);
