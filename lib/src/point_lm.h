@@ -20,6 +20,10 @@
 
 #include "optri/optri.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /*
  * Minimise E(X) = sum_k ||x_k - pi(P_k X)||^2 over the homogeneous point
  * Xh, started at Xh, by Newton steps (the full Hessian where it is positive
@@ -47,5 +51,9 @@
  */
 double optri_lm_point(int n, const double P[][3][4], const double x[][2], double Xh[4], int max_it,
                       double tol, int *iters, int *stationary);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
