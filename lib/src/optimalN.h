@@ -11,6 +11,10 @@
 
 #include "optri/optri.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* What happened to one point. */
 typedef struct optri_nview_report {
     int iterations; /* of the primary solution: correction iterations, or
@@ -44,5 +48,9 @@ typedef struct optri_nview_report {
 double optri_optimal_n(int n, const double P[][3][4], const double C[][4],
                        const double (*T)[3][3][3], const double x[][2], const optri_options_t *opt,
                        double Xh[4], optri_nview_report_t *rep);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
