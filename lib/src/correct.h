@@ -4,7 +4,8 @@
  * (correct2.c), the trilinear variety for three (correct3.c), and the
  * stacked trilinear constraints of the consecutive triplets for four or
  * more (correctN.c, the PAPER and NORMAL solvers of N views) -- and the
- * stopping rule all three share.
+ * stopping rule of the two iterative ones (correct3.c, correctN.c; the
+ * two-view correction is exact).
  *
  * All points are f0-normalised inhomogeneous coordinates (x/f0, y/f0); the
  * third homogeneous coordinate is 1 and never moves (the paper's
