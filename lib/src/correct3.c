@@ -28,12 +28,13 @@
 #include "dense.h"
 #include "optri/geometry.h"
 #include "optri/svd.h"
+#include "svd_work.h"
 #include "trilinear.h"
 
 /* x~ = J_3^+ F^ through the 9x9 system C = J J^T (eq. 33-35). */
 static optri_status_t step_paper(const double J[9][6], const double Fh[9], double xt[6])
 {
-    double C[9][9], Cp[9][9], lam[9];
+    double C[9][9], Cp[9][9], lam[9], work[OPTRI_SVD_WORK(9, 9)];
     for (int a = 0; a < 9; ++a)
         for (int b = a; b < 9; ++b) {
             double s = 0.0;
@@ -41,7 +42,7 @@ static optri_status_t step_paper(const double J[9][6], const double Fh[9], doubl
                 s += J[a][c] * J[b][c];
             C[a][b] = C[b][a] = s;
         }
-    optri_status_t st = optri_pinv_rank(9, 9, &C[0][0], 3, &Cp[0][0]);
+    optri_status_t st = optri_pinv_rank_work(9, 9, &C[0][0], 3, &Cp[0][0], work);
     if (st < 0)
         return st;
     for (int a = 0; a < 9; ++a) {
@@ -62,7 +63,7 @@ static optri_status_t step_paper(const double J[9][6], const double Fh[9], doubl
 /* x~ = V_3 W_3^-1 V_3^T (J^T F^) through the 6x6 eigensystem of J^T J. */
 static optri_status_t step_normal(const double J[9][6], const double Fh[9], double xt[6])
 {
-    double N[6][6], V[6][6], w[6], g[6];
+    double N[6][6], V[6][6], w[6], g[6], work[OPTRI_SYMEIG_WORK(6)];
     for (int a = 0; a < 6; ++a) {
         double s = 0.0;
         for (int r = 0; r < 9; ++r)
@@ -75,7 +76,7 @@ static optri_status_t step_normal(const double J[9][6], const double Fh[9], doub
             N[a][b] = N[b][a] = t;
         }
     }
-    optri_status_t st = optri_symeig(6, &N[0][0], w, &V[0][0]);
+    optri_status_t st = optri_symeig_work(6, &N[0][0], w, &V[0][0], work);
     if (st < 0)
         return st;
     for (int c = 0; c < 6; ++c)
@@ -228,8 +229,8 @@ static double jacobian_scale(const double T[3][3][3], const double a[3], const d
  * singular (on epipoles, or on the line of camera centres). */
 static int jacobian_has_rank3(const double J[9][6], double scale)
 {
-    double S[6];
-    if (optri_svd(9, 6, &J[0][0], NULL, S, NULL) < 0)
+    double S[6], work[OPTRI_SVD_WORK(9, 6)];
+    if (optri_svd_work(9, 6, &J[0][0], NULL, S, NULL, work) < 0)
         return 0;
     return S[2] > OPTRI_JACOBIAN_RANK_ULPS * DBL_EPSILON * (S[0] > scale ? S[0] : scale);
 }

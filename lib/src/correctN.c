@@ -26,17 +26,27 @@
 #include "correct.h"
 #include "optri/geometry.h"
 #include "optri/svd.h"
+#include "svd_work.h"
 
 /* Columns of the stacked system, 2n; at least the 8 of four views, so that
  * a build too small for this path still compiles it without out-of-range
  * indices (the guard in optri_correctN() keeps it from ever running). */
 #define NC (2 * OPTRI_MAX_VIEWS > 8 ? 2 * OPTRI_MAX_VIEWS : 8)
 
+/* The storage of a step: one 2n x 2n matrix, held where its factorisation
+ * happens (svd_work.h), and its right singular vectors or eigenvectors
+ * beside it -- the least the step needs, 16 KB at 16 views.  (It was the
+ * matrix, a packed copy, U, V and the SVD's own two working matrices, all
+ * of OPTRI_MAX_VIEWS's size: 43 KB.)  PAPER builds R there column by
+ * column, R_jk at work[k * m + j]; NORMAL builds N = J^T J row by row. */
+#define WORK_DOUBLES OPTRI_SVD_WORK(NC, NC)
+#define R_AT(q, j, k) ((q)->R[(k) * (q)->m + (j)])
+
 /* The growing triangular factor R (rows [0, m) of width m = 2n) and
  * z = Q^T F^ restricted to them. */
 typedef struct qr {
     int m;
-    double R[NC][NC];
+    double *R; /* m x m, stored by columns (R_AT) */
     double z[NC];
     int filled[NC];
 } qr_t;
@@ -50,16 +60,16 @@ static void qr_add_row(qr_t *q, double row[NC], double beta, int j0)
             continue;
         if (!q->filled[j]) {
             for (int k = j; k < m; ++k)
-                q->R[j][k] = row[k];
+                R_AT(q, j, k) = row[k];
             q->z[j] = beta;
             q->filled[j] = 1;
             return;
         }
-        const double rjj = q->R[j][j], r = hypot(rjj, row[j]);
+        const double rjj = R_AT(q, j, j), r = hypot(rjj, row[j]);
         const double c = rjj / r, s = row[j] / r;
         for (int k = j; k < m; ++k) {
-            const double t = q->R[j][k];
-            q->R[j][k] = c * t + s * row[k];
+            const double t = R_AT(q, j, k);
+            R_AT(q, j, k) = c * t + s * row[k];
             row[k] = c * row[k] - s * t;
         }
         const double t = q->z[j];
@@ -68,16 +78,15 @@ static void qr_add_row(qr_t *q, double row[NC], double beta, int j0)
     }
 }
 
-/* x~ = R_r^+ z by the Jacobi SVD of R; *sr = s_r / s_1 (r-th singular
- * value relative to the largest, for the rank check). */
-static optri_status_t solve_paper(const qr_t *q, int r, double xt[NC], double *sr)
+/* x~ = R_r^+ z by the Jacobi SVD of R, in place (q->R is the workspace);
+ * *sr = s_r / s_1 (r-th singular value relative to the largest, for the
+ * rank check). */
+static optri_status_t solve_paper(qr_t *q, int r, double xt[NC], double *sr)
 {
     const int m = q->m;
-    double A[NC * NC], U[NC * NC], S[NC], V[NC * NC];
-    for (int a = 0; a < m; ++a)
-        for (int b = 0; b < m; ++b)
-            A[a * m + b] = q->R[a][b]; /* packed: optri_svd wants stride m */
-    optri_status_t st = optri_svd(m, m, A, U, S, V);
+    double S[NC];
+    int perm[NC];
+    optri_status_t st = optri_svd_columns(m, q->R, S, perm);
     if (st < 0)
         return st;
     /* Singular values below m eps s_1 are rounding (optri_pinv_rank's
@@ -88,26 +97,26 @@ static optri_status_t solve_paper(const qr_t *q, int r, double xt[NC], double *s
     for (int i = 0; i < r; ++i) {
         if (!(S[i] > thr))
             break;
+        const double *u = q->R + perm[i] * m, *v = q->R + m * m + perm[i] * m;
         double uz = 0.0;
         for (int a = 0; a < m; ++a)
-            uz += U[a * m + i] * q->z[a];
+            uz += u[a] * q->z[a];
         uz /= S[i];
         for (int c = 0; c < m; ++c)
-            xt[c] += V[c * m + i] * uz;
+            xt[c] += v[c] * uz;
     }
     *sr = S[0] > 0.0 ? S[r - 1] / S[0] : 0.0;
     return st;
 }
 
-/* x~ = V_r W_r^-1 V_r^T (J^T F^) by the Jacobi eigensystem of N = J^T J. */
-static optri_status_t solve_normal(int m, const double N[NC][NC], const double g[NC], int r,
-                                   double xt[NC], double *sr)
+/* x~ = V_r W_r^-1 V_r^T (J^T F^) by the Jacobi eigensystem of N = J^T J,
+ * in place (N is the workspace, row a at N + a m). */
+static optri_status_t solve_normal(int m, double *N, const double g[NC], int r, double xt[NC],
+                                   double *sr)
 {
-    double A[NC * NC], w[NC], V[NC * NC];
-    for (int a = 0; a < m; ++a)
-        for (int b = 0; b < m; ++b)
-            A[a * m + b] = N[a][b]; /* packed: optri_symeig wants stride m */
-    optri_status_t st = optri_symeig(m, A, w, V);
+    double w[NC];
+    int perm[NC];
+    optri_status_t st = optri_symeig_columns(m, N, w, perm);
     if (st < 0)
         return st;
     for (int c = 0; c < m; ++c)
@@ -117,12 +126,13 @@ static optri_status_t solve_normal(int m, const double N[NC][NC], const double g
     for (int i = 0; i < r; ++i) {
         if (!(w[i] > 1e-14 * w[0]))
             break;
+        const double *v = N + m * m + perm[i] * m;
         double s = 0.0;
         for (int c = 0; c < m; ++c)
-            s += V[c * m + i] * g[c];
+            s += v[c] * g[c];
         s /= w[i];
         for (int c = 0; c < m; ++c)
-            xt[c] += s * V[c * m + i];
+            xt[c] += s * v[c];
     }
     *sr = w[0] > 0.0 && w[r - 1] > 0.0 ? sqrt(w[r - 1] / w[0]) : 0.0;
     return st;
@@ -137,8 +147,10 @@ optri_status_t optri_correctN(int n, const double T[][3][3][3], const double x[]
         *iters = 0;
         return OPTRI_ERR_SIZE;
     }
+    double work[WORK_DOUBLES], g[NC];
     qr_t q;
-    double N[NC][NC], g[NC];
+    q.m = m;
+    q.R = work;
     optri_stop_t stop = optri_stop_init();
     for (int c = 0; c < m; ++c)
         xt[c] = 0.0;
@@ -147,13 +159,12 @@ optri_status_t optri_correctN(int n, const double T[][3][3][3], const double x[]
     for (int it = 1; it <= opt->max_iterations; ++it) {
         const int paper = opt->solver != OPTRI_SOLVER_NORMAL;
         if (paper) {
-            q.m = m;
             memset(q.filled, 0, sizeof q.filled);
         } else {
             for (int a = 0; a < m; ++a) {
                 g[a] = 0.0;
                 for (int b = 0; b < m; ++b)
-                    N[a][b] = 0.0;
+                    work[a * m + b] = 0.0;
             }
         }
         for (int t = 0; t + 2 < n; ++t) {
@@ -179,7 +190,7 @@ optri_status_t optri_correctN(int n, const double T[][3][3][3], const double x[]
                     for (int s = 0; s < 6; ++s) {
                         g[j0 + s] += J[e][s] * Fh;
                         for (int u = 0; u <= s; ++u)
-                            N[j0 + s][j0 + u] += J[e][s] * J[e][u];
+                            work[(j0 + s) * m + j0 + u] += J[e][s] * J[e][u];
                     }
                 }
             }
@@ -190,18 +201,18 @@ optri_status_t optri_correctN(int n, const double T[][3][3][3], const double x[]
             for (int j = 0; j < m; ++j)
                 if (!q.filled[j]) {
                     for (int k = 0; k < m; ++k)
-                        q.R[j][k] = 0.0;
+                        R_AT(&q, j, k) = 0.0;
                     q.z[j] = 0.0;
                 }
             for (int j = 0; j < m; ++j)
                 for (int k = 0; k < j; ++k)
-                    q.R[j][k] = 0.0;
+                    R_AT(&q, j, k) = 0.0;
             st = solve_paper(&q, r, xt, &sr);
         } else {
             for (int a = 0; a < m; ++a)
                 for (int b = a + 1; b < m; ++b)
-                    N[a][b] = N[b][a];
-            st = solve_normal(m, (const double(*)[NC])N, g, r, xt, &sr);
+                    work[a * m + b] = work[b * m + a];
+            st = solve_normal(m, work, g, r, xt, &sr);
         }
         /* Rank below 2n - 3 at the data: fewer independent constraints than
          * the variety's codimension, so the points sit where it is singular

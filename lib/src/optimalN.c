@@ -45,6 +45,7 @@
 #include "optri/svd.h"
 #include "point_lm.h"
 #include "reconstruct.h"
+#include "svd_work.h"
 
 /* The linear point: the eigenvector of the smallest eigenvalue of the 4x4
  * normal matrix of the unit-normalised rows of eq. 40 (the DLT of
@@ -72,8 +73,8 @@ static int linear_point(int n, const double P[][3][4], const double x[][2], doub
             A[i][j] = A[j][i];
     if (!(optri_smallest_eigvec4((const double(*)[4])A, u) > 0.0)) {
         /* adj(A) = 0: rank(A) <= 2, the rays coincide or worse. */
-        double w[4], V[4][4];
-        if (optri_symeig(4, &A[0][0], w, &V[0][0]) < 0 || !(w[2] > 0.0))
+        double w[4], V[4][4], work[OPTRI_SYMEIG_WORK(4)];
+        if (optri_symeig_work(4, &A[0][0], w, &V[0][0], work) < 0 || !(w[2] > 0.0))
             return 0;
         for (int c = 0; c < 4; ++c)
             u[c] = V[c][3];

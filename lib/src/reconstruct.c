@@ -10,11 +10,12 @@
 
 #include "dense.h"
 #include "optri/svd.h"
+#include "svd_work.h"
 
 optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2], int normalize_rows,
                          double Xh[4])
 {
-    double A[2 * OPTRI_MAX_VIEWS][4], S[4], V[4][4];
+    double A[2 * OPTRI_MAX_VIEWS][4], S[4], V[4][4], work[OPTRI_SVD_WORK(2 * OPTRI_MAX_VIEWS, 4)];
     for (int k = 0; k < n; ++k) {
         for (int c = 0; c < 4; ++c) {
             A[2 * k][c] = x[k][0] * P[k][2][c] - P[k][0][c];
@@ -33,7 +34,7 @@ optri_status_t optri_dlt(int n, const double P[][3][4], const double x[][2], int
         }
     }
     /* With two views A is 4x4; the SVD needs m >= 1 only, any shape works. */
-    optri_status_t st = optri_svd(2 * n, 4, &A[0][0], NULL, S, &V[0][0]);
+    optri_status_t st = optri_svd_work(2 * n, 4, &A[0][0], NULL, S, &V[0][0], work);
     if (st < 0)
         return st;
     const double sgn = V[3][3] < 0.0 ? -1.0 : 1.0;

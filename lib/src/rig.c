@@ -13,6 +13,7 @@
 #include "optri/geometry.h"
 #include "optri/optri.h"
 #include "optri/svd.h"
+#include "svd_work.h"
 
 /* Camera centre: the unit null vector of P (rank 3 checked by the caller).
  * The null vector of a 3x4 matrix is the fourth right singular vector,
@@ -48,7 +49,7 @@ static int centres_coincide(const double Ci[4], const double Cj[4])
  * of K [R | t] are at angles of order one). */
 static int camera_has_rank_3(const double P[3][4])
 {
-    double R[3][4], S[3];
+    double R[3][4], S[3], work[OPTRI_SVD_WORK(3, 4)];
     for (int r = 0; r < 3; ++r) {
         double n = 0.0;
         for (int c = 0; c < 4; ++c)
@@ -59,7 +60,7 @@ static int camera_has_rank_3(const double P[3][4])
         for (int c = 0; c < 4; ++c)
             R[r][c] = P[r][c] / n;
     }
-    const optri_status_t st = optri_svd(3, 4, &R[0][0], NULL, S, NULL);
+    const optri_status_t st = optri_svd_work(3, 4, &R[0][0], NULL, S, NULL, work);
     return st >= 0 && S[0] > 0.0 && S[2] > 1e-12 * S[0];
 }
 
@@ -105,8 +106,8 @@ static optri_status_t rig_init(optri_rig_t *rig, int n_views, const double P_pix
         /* Unit Frobenius norm (the root sum of the squared singular values,
          * as it always was here: a rounding-level change of it moves the
          * answers of ill-conditioned points). */
-        double S[3];
-        if (optri_svd(3, 4, &rig->P[k][0][0], NULL, S, NULL) < 0) {
+        double S[3], work[OPTRI_SVD_WORK(3, 4)];
+        if (optri_svd_work(3, 4, &rig->P[k][0][0], NULL, S, NULL, work) < 0) {
             rig->bad_camera = k;
             return OPTRI_ERR_CAMERA;
         }

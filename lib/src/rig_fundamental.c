@@ -8,6 +8,7 @@
 
 #include "optri/optri.h"
 #include "optri/svd.h"
+#include "svd_work.h"
 
 static optri_status_t rig_init_fundamental(optri_rig_t *rig, const double F_pix[3][3], double f0)
 {
@@ -19,7 +20,7 @@ static optri_status_t rig_init_fundamental(optri_rig_t *rig, const double F_pix[
         return OPTRI_ERR_OPTION;
     /* F in f0-scaled units, D F D with D = diag(f0, f0, 1), where its entries
      * are of one order and the rank-2 projection is meaningful. */
-    double Fn[3][3], U[3][3], S[3], V[3][3], big = 0.0;
+    double Fn[3][3], U[3][3], S[3], V[3][3], work[OPTRI_SVD_WORK(3, 3)], big = 0.0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             if (!isfinite(F_pix[i][j]))
@@ -33,7 +34,7 @@ static optri_status_t rig_init_fundamental(optri_rig_t *rig, const double F_pix[
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             Fn[i][j] = ldexp(F_pix[i][j], -pow2) * (i < 2 ? f0 : 1.0) * (j < 2 ? f0 : 1.0);
-    if (optri_svd(3, 3, &Fn[0][0], &U[0][0], S, &V[0][0]) < 0 || !(S[1] > 1e-12 * S[0]))
+    if (optri_svd_work(3, 3, &Fn[0][0], &U[0][0], S, &V[0][0], work) < 0 || !(S[1] > 1e-12 * S[0]))
         return OPTRI_ERR_CAMERA;
     /* Closest rank-2 matrix (scaled to s1 = 1), and its left null vector e0:
      * the epipole of view 0. */

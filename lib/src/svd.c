@@ -3,9 +3,17 @@
  * symmetric Jacobi eigen-decomposition (see optri/svd.h).
  *
  * Layout.  The public matrices are row-major, but Jacobi works on columns.
- * The working matrix is therefore held transposed: W[j] is the j-th column,
- * contiguous, and likewise Vt[j] is the j-th column of V.  Every inner loop
- * is then a unit-stride loop over one or two rows, with no branch in it.
+ * The working matrix is therefore held transposed: W + j len is the j-th
+ * column (of length len), contiguous, and likewise Vt + j k is the j-th
+ * column of V.  Every inner loop is then a unit-stride loop over one or two
+ * rows, with no branch in it.
+ *
+ * Storage.  The columns are packed at the length of the call, in a
+ * workspace the caller passes (svd_work.h): an internal call of a 9 x 6 or
+ * 2n x 4 matrix holds 9 x 6 or 2n x 4 doubles, not OPTRI_SVD_MAX^2, and
+ * the public functions are those calls with a workspace of the largest
+ * size on their own stack.  Packing changes where a number is stored, not
+ * one operation on it: the results are the same to the bit.
  *
  * Wide matrices (m < n) are factored through their transpose: if
  * A^T = U' S V'^T then A = V' S U'^T.  Since W holds columns, the columns of
@@ -17,6 +25,8 @@
  * 2008); Eigen's JacobiSVD (scaling and the NaN-false threshold test).
  */
 #include "optri/svd.h"
+
+#include "svd_work.h"
 
 #include <float.h>
 #include <math.h>
@@ -157,9 +167,9 @@ static void swap_rows(int len, double *x, double *y)
 }
 
 /*
- * One-sided Jacobi on the k columns W[0..k-1] (each of length len >= k),
- * accumulating the rotations in the columns Vt[0..k-1] of V, of length kv:
- * k, or 0 when the caller wants no V (a third of the work saved).
+ * One-sided Jacobi on the k columns W + j len, j < k (each of length
+ * len >= k), accumulating the rotations in the columns Vt + j k of V, of
+ * length kv: k, or 0 when the caller wants no V (a third of the work saved).
  *
  * A pair (p, q) is rotated when
  *   |w_p . w_q| > tol * ||w_p|| * ||w_q||,
@@ -187,13 +197,13 @@ static void swap_rows(int len, double *x, double *y)
  * Returns the number of sweeps done (the last one rotated nothing), or
  * OPTRI_SVD_MAX_SWEEPS + 1 if the cap was reached.
  */
-static int hestenes(int len, int k, int kv, double W[NMAX][NMAX], double Vt[NMAX][NMAX])
+static int hestenes(int len, int k, int kv, double *W, double *Vt)
 {
     const double tol = sqrt((double)len) * DBL_EPSILON;
     double d[NMAX], nrm[NMAX];
     int sweep, j;
     for (j = 0; j < k; ++j) {
-        d[j] = dot(len, W[j], W[j]);
+        d[j] = dot(len, W + j * len, W + j * len);
         nrm[j] = sqrt(d[j]);
     }
     for (sweep = 1; sweep <= OPTRI_SVD_MAX_SWEEPS; ++sweep) {
@@ -211,8 +221,8 @@ static int hestenes(int len, int k, int kv, double W[NMAX][NMAX], double Vt[NMAX
                 t = nrm[p];
                 nrm[p] = nrm[big];
                 nrm[big] = t;
-                swap_rows(len, W[p], W[big]);
-                swap_rows(kv, Vt[p], Vt[big]);
+                swap_rows(len, W + p * len, W + big * len);
+                swap_rows(kv, Vt + p * k, Vt + big * k);
             }
             for (q = p + 1; q < k; ++q) {
                 double apq, c, s;
@@ -221,13 +231,13 @@ static int hestenes(int len, int k, int kv, double W[NMAX][NMAX], double Vt[NMAX
                 if (!(d[p] >= SQ_TINY && d[q] >= SQ_TINY)) {
                     continue;
                 }
-                apq = dot(len, W[p], W[q]);
+                apq = dot(len, W + p * len, W + q * len);
                 /* nrm[p] * nrm[q], not sqrt(d[p] * d[q]): the product
                  * underflows for column norms near 1e-77. */
                 if (fabs(apq) > tol * nrm[p] * nrm[q]) {
                     (void)rotation(d[p], d[q], apq, &c, &s);
-                    rotate_rows_norms(len, W[p], W[q], c, s, &d[p], &d[q]);
-                    rotate_rows(kv, Vt[p], Vt[q], c, s);
+                    rotate_rows_norms(len, W + p * len, W + q * len, c, s, &d[p], &d[q]);
+                    rotate_rows(kv, Vt + p * k, Vt + q * k, c, s);
                     nrm[p] = sqrt(d[p]);
                     nrm[q] = sqrt(d[q]);
                     rotated = 1;
@@ -259,8 +269,8 @@ static void sort_descending(int k, const double *s, int *perm)
 }
 
 /*
- * Make W[perm[j]] a unit vector orthogonal to the orthonormal vectors
- * W[perm[0..j-1]] (all of length len > j).  Used for the left singular
+ * Make column perm[j] of W a unit vector orthogonal to the orthonormal
+ * columns perm[0..j-1] (all of length len > j).  Used for the left singular
  * vectors of zero singular values, which the factorisation leaves free.
  *
  * Start from the unit vector e_r that is least inside the current span: its
@@ -268,15 +278,15 @@ static void sort_descending(int k, const double *s, int *perm)
  * len - j >= 1 over r, the best is >= 1/len.  Two Gram-Schmidt passes then
  * give orthogonality to working precision ("twice is enough").
  */
-static void complete_basis(int len, int j, const int *perm, double W[NMAX][NMAX])
+static void complete_basis(int len, int j, const int *perm, double *W)
 {
-    double *x = W[perm[j]];
+    double *x = W + perm[j] * len;
     double best = -1.0, nrm2 = 0.0, inv;
     int r, l, pass, rbest = 0;
     for (r = 0; r < len; ++r) {
         double res = 1.0;
         for (l = 0; l < j; ++l) {
-            res -= W[perm[l]][r] * W[perm[l]][r];
+            res -= W[perm[l] * len + r] * W[perm[l] * len + r];
         }
         if (res > best) {
             best = res;
@@ -288,7 +298,7 @@ static void complete_basis(int len, int j, const int *perm, double W[NMAX][NMAX]
     }
     for (pass = 0; pass < 2; ++pass) {
         for (l = 0; l < j; ++l) {
-            const double *u = W[perm[l]];
+            const double *u = W + perm[l] * len;
             double d = 0.0;
             for (r = 0; r < len; ++r) {
                 d += u[r] * x[r];
@@ -312,64 +322,37 @@ static int svd_size_ok(int m, int n)
     return m >= 1 && n >= 1 && m <= NMAX && n <= NMAX;
 }
 
-optri_status_t optri_svd(int m, int n, const double *A, double *U, double *S, double *V)
+/*
+ * The factorisation of B (len x k, len >= k) held as its k columns
+ * W + j len, already scaled (see optri_svd_work()): Vt := I, the sweeps,
+ * then the columns normalised to the left singular vectors of B (completed
+ * where s = 0), Vt + j k its right ones (when kv = k); s[j] is the
+ * singular value of column j, still scaled, and perm[] their descending
+ * order.  Returns the sweeps (hestenes()).
+ */
+static int factor_columns(int len, int k, int kv, double *W, double *Vt, double *s, int *perm)
 {
-    double W[NMAX][NMAX];  /* columns of the working matrix, scaled       */
-    double Vt[NMAX][NMAX]; /* columns of the accumulated rotations        */
-    double s[NMAX];
-    int perm[NMAX];
-    int k, len, wide, e, i, j, sweeps;
-    double f1, f2;
-
-    if (!svd_size_ok(m, n)) {
-        return OPTRI_ERR_SIZE;
-    }
-    k = m < n ? m : n;
-    if (A == NULL || S == NULL) {
-        fill_nan(U, m * k);
-        fill_nan(S, k);
-        fill_nan(V, n * k);
-        return OPTRI_ERR_NULL;
-    }
-    if (!scan_finite_max(A, m * n, &e)) {
-        fill_nan(U, m * k);
-        fill_nan(S, k);
-        fill_nan(V, n * k);
-        return OPTRI_ERR_NONFINITE;
-    }
-
-    /* Load the k columns of B = A (m >= n) or B = A^T (m < n), each of length
-     * len = max(m, n), scaled so that max|b_ij| is in [0.5, 1): no product
-     * in the sweeps can overflow, and underflow starts only ~1e-154 below
-     * the largest entry. */
-    wide = m < n;
-    len = wide ? n : m;
-    pow2_factors(e, &f1, &f2);
+    int i, j, sweeps;
     for (j = 0; j < k; ++j) {
-        for (i = 0; i < len; ++i) {
-            double b = wide ? A[j * n + i] : A[i * n + j];
-            W[j][i] = b * f1 * f2;
-        }
         for (i = 0; i < k; ++i) {
-            Vt[j][i] = i == j ? 1.0 : 0.0;
+            Vt[j * k + i] = i == j ? 1.0 : 0.0;
         }
     }
-
-    /* V_B is only needed for V_A (B = A) or U_A (B = A^T). */
-    sweeps = hestenes(len, k, (wide ? U : V) != NULL ? k : 0, W, Vt);
+    sweeps = hestenes(len, k, kv, W, Vt);
 
     /* The singular values are the column norms, recomputed after the last
      * rotation; the left vectors are the normalised columns. */
     for (j = 0; j < k; ++j) {
+        double *w = W + j * len;
         double nrm2 = 0.0;
         for (i = 0; i < len; ++i) {
-            nrm2 += W[j][i] * W[j][i];
+            nrm2 += w[i] * w[i];
         }
         s[j] = nrm2 >= SQ_TINY ? sqrt(nrm2) : 0.0;
         if (s[j] > 0.0) {
             double inv = 1.0 / s[j];
             for (i = 0; i < len; ++i) {
-                W[j][i] *= inv;
+                w[i] *= inv;
             }
         }
     }
@@ -381,10 +364,73 @@ optri_status_t optri_svd(int m, int n, const double *A, double *U, double *S, do
             complete_basis(len, j, perm, W);
         }
     }
+    return sweeps;
+}
+
+/*
+ * Load the k columns of B = A (m >= n) or B = A^T (m < n), each of length
+ * len = max(m, n), into work, scaled by 2^-e so that max|b_ij| is in
+ * [0.5, 1): no product in the sweeps can overflow, and underflow starts
+ * only ~1e-154 below the largest entry.  Then factor_columns(), with the
+ * rotations at work + len k.  Returns 0 (and touches nothing) when A holds
+ * NaN or Inf.
+ */
+static int load_and_factor(int m, int n, const double *A, int want_vb, double *work, double *s,
+                           int *perm, int *e, int *sweeps)
+{
+    const int k = m < n ? m : n, wide = m < n, len = wide ? n : m;
+    double f1, f2;
+    int i, j;
+    if (!scan_finite_max(A, m * n, e)) {
+        return 0;
+    }
+    pow2_factors(*e, &f1, &f2);
+    for (j = 0; j < k; ++j) {
+        for (i = 0; i < len; ++i) {
+            double b = wide ? A[j * n + i] : A[i * n + j];
+            work[j * len + i] = b * f1 * f2;
+        }
+    }
+    *sweeps = factor_columns(len, k, want_vb ? k : 0, work, work + len * k, s, perm);
+    return 1;
+}
+
+optri_status_t optri_svd(int m, int n, const double *A, double *U, double *S, double *V)
+{
+    double work[OPTRI_SVD_WORK(NMAX, NMAX)];
+    return optri_svd_work(m, n, A, U, S, V, work);
+}
+
+optri_status_t optri_svd_work(int m, int n, const double *A, double *U, double *S, double *V,
+                              double *work)
+{
+    double s[NMAX];
+    int perm[NMAX];
+    int k, len, wide, e, i, j, sweeps;
+
+    if (!svd_size_ok(m, n)) {
+        return OPTRI_ERR_SIZE;
+    }
+    k = m < n ? m : n;
+    if (A == NULL || S == NULL) {
+        fill_nan(U, m * k);
+        fill_nan(S, k);
+        fill_nan(V, n * k);
+        return OPTRI_ERR_NULL;
+    }
+    wide = m < n;
+    len = wide ? n : m;
+    /* V_B is only needed for V_A (B = A) or U_A (B = A^T). */
+    if (!load_and_factor(m, n, A, (wide ? U : V) != NULL, work, s, perm, &e, &sweeps)) {
+        fill_nan(U, m * k);
+        fill_nan(S, k);
+        fill_nan(V, n * k);
+        return OPTRI_ERR_NONFINITE;
+    }
 
     for (j = 0; j < k; ++j) {
-        const double *u = W[perm[j]];  /* left vector of B, length len */
-        const double *v = Vt[perm[j]]; /* right vector of B, length k  */
+        const double *u = work + perm[j] * len;         /* left vector of B, length len */
+        const double *v = work + len * k + perm[j] * k; /* right vector of B, length k  */
         S[j] = ldexp(s[perm[j]], e);
         /* B = A: U_A = U_B, V_A = V_B.  B = A^T: U_A = V_B, V_A = U_B. */
         if (U != NULL) {
@@ -403,6 +449,29 @@ optri_status_t optri_svd(int m, int n, const double *A, double *U, double *S, do
     return sweeps > OPTRI_SVD_MAX_SWEEPS ? OPTRI_NOT_CONVERGED : OPTRI_OK;
 }
 
+optri_status_t optri_svd_columns(int n, double *work, double *S, int *perm)
+{
+    double s[NMAX];
+    double f1, f2;
+    int e, i, j, sweeps;
+    if (n < 1 || n > NMAX) {
+        return OPTRI_ERR_SIZE;
+    }
+    /* The scaling of load_and_factor(), in place: the same numbers. */
+    if (!scan_finite_max(work, n * n, &e)) {
+        return OPTRI_ERR_NONFINITE;
+    }
+    pow2_factors(e, &f1, &f2);
+    for (i = 0; i < n * n; ++i) {
+        work[i] = work[i] * f1 * f2;
+    }
+    sweeps = factor_columns(n, n, n, work, work + n * n, s, perm);
+    for (j = 0; j < n; ++j) {
+        S[j] = ldexp(s[perm[j]], e);
+    }
+    return sweeps > OPTRI_SVD_MAX_SWEEPS ? OPTRI_NOT_CONVERGED : OPTRI_OK;
+}
+
 optri_status_t optri_svd9(const double A[9][9], double U[9][9], double S[9], double V[9][9])
 {
     /* Casts rather than &A[0][0], which would dereference a NULL A. */
@@ -411,11 +480,17 @@ optri_status_t optri_svd9(const double A[9][9], double U[9][9], double S[9], dou
 
 optri_status_t optri_pinv_rank(int m, int n, const double *A, int k, double *Apinv)
 {
-    double U[NMAX * NMAX], S[NMAX], V[NMAX * NMAX];
-    double inv[NMAX];
+    double work[OPTRI_SVD_WORK(NMAX, NMAX)];
+    return optri_pinv_rank_work(m, n, A, k, Apinv, work);
+}
+
+optri_status_t optri_pinv_rank_work(int m, int n, const double *A, int k, double *Apinv,
+                                    double *work)
+{
+    double s[NMAX], S[NMAX], inv[NMAX];
+    int perm[NMAX];
     double thr;
-    optri_status_t st;
-    int kk, i, r, c;
+    int kk, len, wide, e, sweeps, i, r, c;
 
     if (!svd_size_ok(m, n)) {
         return OPTRI_ERR_SIZE;
@@ -429,10 +504,14 @@ optri_status_t optri_pinv_rank(int m, int n, const double *A, int k, double *Api
         fill_nan(Apinv, n * m);
         return OPTRI_ERR_SIZE;
     }
-    st = optri_svd(m, n, A, U, S, V);
-    if (st < 0) {
+    if (!load_and_factor(m, n, A, 1, work, s, perm, &e, &sweeps)) {
         fill_nan(Apinv, n * m);
-        return st;
+        return OPTRI_ERR_NONFINITE;
+    }
+    wide = m < n;
+    len = wide ? n : m;
+    for (i = 0; i < kk; ++i) {
+        S[i] = ldexp(s[perm[i]], e);
     }
 
     /* n * eps * s_1 is the size of the rounding noise the SVD leaves in the
@@ -443,23 +522,28 @@ optri_status_t optri_pinv_rank(int m, int n, const double *A, int k, double *Api
     for (i = 0; i < kk; ++i) {
         inv[i] = (i < k && S[i] > thr) ? 1.0 / S[i] : 0.0;
     }
-    /* A_k^+ = V diag(inv) U^T (eq. 35); row r of V times column c of U^T. */
+    /* A_k^+ = V diag(inv) U^T (eq. 35); row r of V times column c of U^T,
+     * read where the factorisation left them: u_i of B is column perm[i]
+     * of work, v_i of B column perm[i] of the rotations (for B = A^T the
+     * two swap roles, as in optri_svd_work()). */
     for (r = 0; r < n; ++r) {
         for (c = 0; c < m; ++c) {
             double acc = 0.0;
             for (i = 0; i < kk; ++i) {
-                acc += V[r * kk + i] * inv[i] * U[c * kk + i];
+                const double *u = work + perm[i] * len, *v = work + len * kk + perm[i] * kk;
+                const double vr = wide ? u[r] : v[r], uc = wide ? v[c] : u[c];
+                acc += vr * inv[i] * uc;
             }
             Apinv[r * m + c] = acc;
         }
     }
-    return st;
+    return sweeps > OPTRI_SVD_MAX_SWEEPS ? OPTRI_NOT_CONVERGED : OPTRI_OK;
 }
 
 /*
- * Cyclic two-sided Jacobi on the full symmetric matrix a (n x n), with the
- * rotations accumulated in the columns Vt[0..n-1] of V, of length nv (n, or
- * 0 when no V is wanted).
+ * Cyclic two-sided Jacobi on the full symmetric matrix a (n x n, row i at
+ * a + i n), with the rotations accumulated in the columns Vt + j n of V, of
+ * length nv (n, or 0 when no V is wanted).
  *
  * Pair (p, q) is rotated when |a_pq| > tol * sqrt(|a_pp|) * sqrt(|a_qq|):
  * the relative test of Demmel & Veselic, which for a positive definite
@@ -474,46 +558,46 @@ optri_status_t optri_pinv_rank(int m, int n, const double *A, int k, double *Api
  *
  * Returns the number of sweeps, or OPTRI_SVD_MAX_SWEEPS + 1 at the cap.
  */
-static int jacobi_sym(int n, int nv, double a[NMAX][NMAX], double Vt[NMAX][NMAX])
+static int jacobi_sym(int n, int nv, double *a, double *Vt)
 {
     const double tol = DBL_EPSILON;
     double rt[NMAX];
     int sweep, j;
     for (j = 0; j < n; ++j) {
-        rt[j] = sqrt(fabs(a[j][j]));
+        rt[j] = sqrt(fabs(a[j * n + j]));
     }
     for (sweep = 1; sweep <= OPTRI_SVD_MAX_SWEEPS; ++sweep) {
         int rotated = 0;
         int p, q, r;
         for (p = 0; p < n - 1; ++p) {
             for (q = p + 1; q < n; ++q) {
-                double apq = a[p][q];
+                double apq = a[p * n + q];
                 double thr = tol * rt[p] * rt[q];
                 double c, s, t;
                 thr = thr > DBL_MIN ? thr : DBL_MIN;
                 if (fabs(apq) > thr) {
-                    t = rotation(a[p][p], a[q][q], apq, &c, &s);
+                    t = rotation(a[p * n + p], a[q * n + q], apq, &c, &s);
                     /* The 2x2 block in closed form: exact zero off the
                      * diagonal, and a_pp - t a_pq is more accurate than
                      * c^2 a_pp - 2 c s a_pq + s^2 a_qq. */
-                    a[p][p] -= t * apq;
-                    a[q][q] += t * apq;
-                    a[p][q] = 0.0;
-                    a[q][p] = 0.0;
-                    rt[p] = sqrt(fabs(a[p][p]));
-                    rt[q] = sqrt(fabs(a[q][q]));
+                    a[p * n + p] -= t * apq;
+                    a[q * n + q] += t * apq;
+                    a[p * n + q] = 0.0;
+                    a[q * n + p] = 0.0;
+                    rt[p] = sqrt(fabs(a[p * n + p]));
+                    rt[q] = sqrt(fabs(a[q * n + q]));
                     /* Rows and columns p, q together, keeping a symmetric. */
                     for (r = 0; r < n; ++r) {
                         double g, h;
                         if (r == p || r == q) {
                             continue;
                         }
-                        g = a[r][p];
-                        h = a[r][q];
-                        a[r][p] = a[p][r] = c * g - s * h;
-                        a[r][q] = a[q][r] = s * g + c * h;
+                        g = a[r * n + p];
+                        h = a[r * n + q];
+                        a[r * n + p] = a[p * n + r] = c * g - s * h;
+                        a[r * n + q] = a[q * n + r] = s * g + c * h;
                     }
-                    rotate_rows(nv, Vt[p], Vt[q], c, s);
+                    rotate_rows(nv, Vt + p * n, Vt + q * n, c, s);
                     rotated = 1;
                 }
             }
@@ -525,14 +609,61 @@ static int jacobi_sym(int n, int nv, double a[NMAX][NMAX], double Vt[NMAX][NMAX]
     return OPTRI_SVD_MAX_SWEEPS + 1;
 }
 
+/*
+ * The upper triangle of the n x n matrix a (row i at a + i n) checked
+ * finite, scaled by 2^-e and mirrored into the lower one, in place (a may
+ * be the caller's A copied, or the caller's own matrix); then the sweeps,
+ * the rotations at Vt, and d[j] the eigenvalue of column j (still scaled),
+ * perm[] their descending order.  Returns 0 when the upper triangle holds
+ * NaN or Inf (only it is read, so only it is checked: the lower one may
+ * hold anything).
+ */
+static int scale_and_diagonalise(int n, int want_v, double *a, double *Vt, double *d, int *perm,
+                                 int *e, int *sweeps)
+{
+    double f1, f2, amax = 0.0;
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        for (j = i; j < n; ++j) {
+            double x = fabs(a[i * n + j]);
+            if (!(x <= DBL_MAX)) {
+                return 0;
+            }
+            amax = x > amax ? x : amax;
+        }
+    }
+    *e = 0;
+    if (amax > 0.0) {
+        (void)frexp(amax, e);
+    }
+    pow2_factors(*e, &f1, &f2);
+    for (i = 0; i < n; ++i) {
+        for (j = i; j < n; ++j) {
+            a[i * n + j] = a[j * n + i] = a[i * n + j] * f1 * f2;
+        }
+        for (j = 0; j < n; ++j) {
+            Vt[i * n + j] = i == j ? 1.0 : 0.0;
+        }
+    }
+    *sweeps = jacobi_sym(n, want_v ? n : 0, a, Vt);
+    for (i = 0; i < n; ++i) {
+        d[i] = a[i * n + i];
+    }
+    sort_descending(n, d, perm);
+    return 1;
+}
+
 optri_status_t optri_symeig(int n, const double *A, double *w, double *V)
 {
-    double a[NMAX][NMAX];
-    double Vt[NMAX][NMAX];
+    double work[OPTRI_SYMEIG_WORK(NMAX)];
+    return optri_symeig_work(n, A, w, V, work);
+}
+
+optri_status_t optri_symeig_work(int n, const double *A, double *w, double *V, double *work)
+{
     double d[NMAX];
     int perm[NMAX];
     int i, j, e, sweeps;
-    double f1, f2, amax = 0.0;
 
     if (n < 1 || n > NMAX) {
         return OPTRI_ERR_SIZE;
@@ -542,46 +673,39 @@ optri_status_t optri_symeig(int n, const double *A, double *w, double *V)
         fill_nan(V, n * n);
         return OPTRI_ERR_NULL;
     }
-    /* Only the upper triangle is read, so only it is checked: the lower one
-     * may hold anything, NaN included. */
     for (i = 0; i < n; ++i) {
         for (j = i; j < n; ++j) {
-            double x = fabs(A[i * n + j]);
-            if (!(x <= DBL_MAX)) {
-                fill_nan(w, n);
-                fill_nan(V, n * n);
-                return OPTRI_ERR_NONFINITE;
-            }
-            amax = x > amax ? x : amax;
+            work[i * n + j] = A[i * n + j];
         }
     }
-    e = 0;
-    if (amax > 0.0) {
-        (void)frexp(amax, &e);
+    if (!scale_and_diagonalise(n, V != NULL, work, work + n * n, d, perm, &e, &sweeps)) {
+        fill_nan(w, n);
+        fill_nan(V, n * n);
+        return OPTRI_ERR_NONFINITE;
     }
-    pow2_factors(e, &f1, &f2);
-    for (i = 0; i < n; ++i) {
-        for (j = i; j < n; ++j) {
-            a[i][j] = a[j][i] = A[i * n + j] * f1 * f2;
-        }
-        for (j = 0; j < n; ++j) {
-            Vt[i][j] = i == j ? 1.0 : 0.0;
-        }
-    }
-
-    sweeps = jacobi_sym(n, V != NULL ? n : 0, a, Vt);
-
-    for (i = 0; i < n; ++i) {
-        d[i] = a[i][i];
-    }
-    sort_descending(n, d, perm);
     for (j = 0; j < n; ++j) {
         w[j] = ldexp(d[perm[j]], e);
         if (V != NULL) {
             for (i = 0; i < n; ++i) {
-                V[i * n + j] = Vt[perm[j]][i];
+                V[i * n + j] = work[n * n + perm[j] * n + i];
             }
         }
+    }
+    return sweeps > OPTRI_SVD_MAX_SWEEPS ? OPTRI_NOT_CONVERGED : OPTRI_OK;
+}
+
+optri_status_t optri_symeig_columns(int n, double *work, double *w, int *perm)
+{
+    double d[NMAX];
+    int j, e, sweeps;
+    if (n < 1 || n > NMAX) {
+        return OPTRI_ERR_SIZE;
+    }
+    if (!scale_and_diagonalise(n, 1, work, work + n * n, d, perm, &e, &sweeps)) {
+        return OPTRI_ERR_NONFINITE;
+    }
+    for (j = 0; j < n; ++j) {
+        w[j] = ldexp(d[perm[j]], e);
     }
     return sweeps > OPTRI_SVD_MAX_SWEEPS ? OPTRI_NOT_CONVERGED : OPTRI_OK;
 }

@@ -19,6 +19,7 @@
 
 #include "optri/status.h"
 #include "optri/svd.h"
+#include "svd_work.h"
 
 namespace
 {
@@ -880,6 +881,173 @@ START_TEST(symeig_rejects_bad_input)
 }
 END_TEST
 
+// ---- the workspace forms (svd_work.h): the public answers, to the bit ----
+//
+// The core calls these with a workspace of its call's size; they must be
+// the public functions exactly (the public ones are tested against Eigen
+// above), and must write nothing past OPTRI_SVD_WORK / OPTRI_SYMEIG_WORK.
+
+namespace
+{
+
+const double kSentinel = -7.25e301;
+
+// Sizes from 1 x 1 to the largest, tall, wide and square, and the core's
+// own: 3 x 4, 9 x 6, 9 x 9, 2n x 4, 2n x 2n.
+std::vector<std::pair<int, int>> work_sizes()
+{
+    std::vector<std::pair<int, int>> sizes = {{1, 1}, {3, 4}, {4, 3}, {9, 6}, {6, 9},
+                                              {9, 9}, {3, 3}, {4, 4}, {6, 6}};
+    for (int m = 2; m <= OPTRI_SVD_MAX; m += 5) {
+        sizes.push_back({m, 4});
+        sizes.push_back({m, m});
+        sizes.push_back({m, OPTRI_SVD_MAX});
+    }
+    sizes.push_back({OPTRI_SVD_MAX, OPTRI_SVD_MAX});
+    return sizes;
+}
+
+bool same_bits(const double *a, const double *b, int count)
+{
+    return std::memcmp(a, b, sizeof(double) * static_cast<size_t>(count)) == 0;
+}
+
+// A workspace with room to spare, the spare filled with a sentinel.
+std::vector<double> workspace(int used)
+{
+    return std::vector<double>(static_cast<size_t>(used) + 64, kSentinel);
+}
+
+bool spare_untouched(const std::vector<double> &w, int used)
+{
+    for (size_t i = static_cast<size_t>(used); i < w.size(); ++i) {
+        if (!(w[i] == kSentinel)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+START_TEST(svd_work_gives_svd_to_the_bit_in_a_workspace_of_its_size)
+{
+    std::mt19937_64 rng(2026);
+    for (auto [m, n] : work_sizes()) {
+        for (int rank_deficient = 0; rank_deficient < 2; ++rank_deficient) {
+            RowMat a = randn(rng, m, n);
+            if (rank_deficient && n > 1) {
+                a.col(0) = a.col(1);
+            }
+            const int k = m < n ? m : n, used = OPTRI_SVD_WORK(m, n);
+            Svd r = run_svd(a);
+            RowMat U(m, k), V(n, k);
+            VectorXd S(k);
+            std::vector<double> w = workspace(used);
+            const optri_status_t st =
+                optri_svd_work(m, n, a.data(), U.data(), S.data(), V.data(), w.data());
+            ck_assert_msg(st == r.status, "%dx%d: status %d, public %d", m, n, st, r.status);
+            ck_assert_msg(same_bits(S.data(), r.S.data(), k) &&
+                              same_bits(U.data(), r.U.data(), m * k) &&
+                              same_bits(V.data(), r.V.data(), n * k),
+                          "%dx%d: not the public SVD to the bit", m, n);
+            ck_assert_msg(spare_untouched(w, used), "%dx%d: wrote past OPTRI_SVD_WORK", m, n);
+        }
+    }
+}
+END_TEST
+
+START_TEST(svd_columns_leaves_the_public_factorisation_in_place)
+{
+    std::mt19937_64 rng(2027);
+    for (int n = 1; n <= OPTRI_SVD_MAX; ++n) {
+        // Upper triangular, as the n-view correction's R is.
+        RowMat a = randn(rng, n, n);
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < i; ++j) {
+                a(i, j) = 0.0;
+            }
+        }
+        Svd r = run_svd(a);
+        const int used = OPTRI_SVD_WORK(n, n);
+        std::vector<double> w = workspace(used);
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) {
+                w[static_cast<size_t>(j * n + i)] = a(i, j);
+            }
+        }
+        VectorXd S(n);
+        std::vector<int> perm(static_cast<size_t>(n));
+        ck_assert_int_eq(optri_svd_columns(n, w.data(), S.data(), perm.data()), r.status);
+        ck_assert_msg(same_bits(S.data(), r.S.data(), n), "n = %d: S differs", n);
+        bool same = true;
+        for (int j = 0; j < n; ++j) {
+            const double *u = w.data() + perm[static_cast<size_t>(j)] * n;
+            const double *v = w.data() + n * n + perm[static_cast<size_t>(j)] * n;
+            for (int i = 0; i < n; ++i) {
+                same = same && u[i] == r.U(i, j) && v[i] == r.V(i, j);
+            }
+        }
+        ck_assert_msg(same, "n = %d: the vectors differ from optri_svd()'s", n);
+        ck_assert_msg(spare_untouched(w, used), "n = %d: wrote past OPTRI_SVD_WORK", n);
+    }
+}
+END_TEST
+
+START_TEST(pinv_rank_work_gives_pinv_rank_to_the_bit)
+{
+    std::mt19937_64 rng(2028);
+    for (auto [m, n] : work_sizes()) {
+        const RowMat a = randn(rng, m, n);
+        const int k = (m < n ? m : n) / 2, used = OPTRI_SVD_WORK(m, n);
+        RowMat p(n, m), q(n, m);
+        std::vector<double> w = workspace(used);
+        const optri_status_t st = optri_pinv_rank(m, n, a.data(), k, p.data());
+        ck_assert_int_eq(optri_pinv_rank_work(m, n, a.data(), k, q.data(), w.data()), st);
+        ck_assert_msg(same_bits(p.data(), q.data(), m * n), "%dx%d: not the public pinv", m, n);
+        ck_assert_msg(spare_untouched(w, used), "%dx%d: wrote past OPTRI_SVD_WORK", m, n);
+    }
+}
+END_TEST
+
+START_TEST(symeig_work_and_columns_give_symeig_to_the_bit)
+{
+    std::mt19937_64 rng(2029);
+    for (int n = 1; n <= OPTRI_SVD_MAX; ++n) {
+        const RowMat b = randn(rng, n, n);
+        const RowMat a = b + b.transpose();
+        const int used = OPTRI_SYMEIG_WORK(n);
+        VectorXd w1(n), w2(n), w3(n);
+        RowMat V1(n, n), V2(n, n);
+        const optri_status_t st = optri_symeig(n, a.data(), w1.data(), V1.data());
+        std::vector<double> ws = workspace(used);
+        ck_assert_int_eq(optri_symeig_work(n, a.data(), w2.data(), V2.data(), ws.data()), st);
+        ck_assert_msg(same_bits(w1.data(), w2.data(), n) && same_bits(V1.data(), V2.data(), n * n),
+                      "n = %d: symeig_work differs", n);
+        ck_assert_msg(spare_untouched(ws, used), "n = %d: wrote past OPTRI_SYMEIG_WORK", n);
+        // In place: the upper triangle only, the lower one garbage.
+        std::vector<double> wc = workspace(used);
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) {
+                wc[static_cast<size_t>(i * n + j)] =
+                    j >= i ? a(i, j) : std::numeric_limits<double>::quiet_NaN();
+            }
+        }
+        std::vector<int> perm(static_cast<size_t>(n));
+        ck_assert_int_eq(optri_symeig_columns(n, wc.data(), w3.data(), perm.data()), st);
+        bool same = same_bits(w1.data(), w3.data(), n);
+        for (int j = 0; j < n; ++j) {
+            const double *v = wc.data() + n * n + perm[static_cast<size_t>(j)] * n;
+            for (int i = 0; i < n; ++i) {
+                same = same && v[i] == V1(i, j);
+            }
+        }
+        ck_assert_msg(same, "n = %d: symeig_columns differs from optri_symeig()", n);
+        ck_assert_msg(spare_untouched(wc, used), "n = %d: wrote past OPTRI_SYMEIG_WORK", n);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("svd");
@@ -921,6 +1089,14 @@ int main(void)
     tcase_add_test(eig, symeig_is_exact_under_extreme_scaling);
     tcase_add_test(eig, symeig_rejects_bad_input);
     suite_add_tcase(s, eig);
+
+    TCase *work = tcase_create("workspace");
+    tcase_set_timeout(work, 120);
+    tcase_add_test(work, svd_work_gives_svd_to_the_bit_in_a_workspace_of_its_size);
+    tcase_add_test(work, svd_columns_leaves_the_public_factorisation_in_place);
+    tcase_add_test(work, pinv_rank_work_gives_pinv_rank_to_the_bit);
+    tcase_add_test(work, symeig_work_and_columns_give_symeig_to_the_bit);
+    suite_add_tcase(s, work);
 
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);
