@@ -48,9 +48,12 @@ HOUSE_ABS := $(abspath $(HOUSE_DIR))
 # python3-venv and python3-dev are added only when $(PYTHON) lacks venv or
 # its C headers (a pyenv interpreter has both; Debian's python3 may not).
 # clang and libclang-rt-14-dev: the libFuzzer target of optrid (make fuzz).
+# gcc-arm-none-eabi, libnewlib-arm-none-eabi and qemu-system-arm: the core
+# cross-built for a Cortex-M4F and run emulated (ctest embedded.cortex_m4).
 APT_PACKAGES := build-essential cmake pkg-config libopencv-dev libeigen3-dev check \
                 libsubunit-dev liblcm-dev liblcm-bin libglib2.0-dev iproute2 \
-                clang libclang-rt-14-dev
+                clang libclang-rt-14-dev \
+                gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
 # Every test runner must fail the run on its first finding: LeakSanitizer on,
 # and abort (not just report) on ASan and UBSan errors.

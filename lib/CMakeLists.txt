@@ -51,9 +51,17 @@ add_library(optri_objects OBJECT
   src/result.c
   src/triangulate.c
   src/batch.c)
+# Position-independent objects serve a shared liboptri; bare metal (the
+# Cortex-M toolchain file, cmake/arm-none-eabi-cortex-m4f.cmake) links
+# statically, where -fPIC would only add a GOT to every access.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(_optri_pic OFF)
+else()
+  set(_optri_pic ON)
+endif()
 set_target_properties(optri_objects PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
-  POSITION_INDEPENDENT_CODE ON
+  POSITION_INDEPENDENT_CODE ${_optri_pic}
   C_VISIBILITY_PRESET hidden)
 target_include_directories(optri_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -8,6 +8,7 @@
 #   python/   pytest suite for the Python package (driven by `make test`)
 #   bench/    benchmarks: built, never run by CTest
 #   install/  installs the project and builds consumers against it
+#   embedded/ the core cross-built for a Cortex-M4F and run under QEMU (lib/README.md)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CHECK REQUIRED IMPORTED_TARGET check)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -17,7 +18,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(OPTRI_HOUSE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data/oxford-house"
     CACHE PATH "Oxford VGG Model House data")
 
-foreach(_area support lib cli opencv optrid bench install)
+foreach(_area support lib cli opencv optrid bench install embedded)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_area}/CMakeLists.txt)
     add_subdirectory(${_area})
   endif()
