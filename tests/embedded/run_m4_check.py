@@ -4,18 +4,23 @@
 For each OPTRI_MAX_VIEWS V given, runs build/m4-V/optri_m4_check.elf on
 qemu-system-arm -M mps2-an386 -cpu cortex-m4 (semihosting, -icount shift=0),
 requires its own checks to pass, measures the flash of optri_m4_min.elf, and
-compares every entry point's deepest stack with the "Stack budget" table of
-lib/README.md: a depth above its budget fails the test.  Missing tools or
+compares every entry point's deepest stack -- painted during the run, and
+added up along GCC's call graph (stack_graph.py) -- with the "Stack budget"
+table of lib/README.md: either above its budget fails the test.  Missing tools or
 firmware fail it too (nothing is skipped).  --table prints the measured
 rows in the README's form.
 """
 import argparse
+import glob
 import os
 import re
 import shutil
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stack_graph  # noqa: E402
 
 QEMU = ["qemu-system-arm", "-M", "mps2-an386", "-cpu", "cortex-m4", "-nographic",
         "-monitor", "none", "-serial", "none", "-semihosting-config", "enable=on,target=native",
@@ -68,6 +73,11 @@ def run(build, v):
     sections = dict((l.split()[0], int(l.split()[1])) for l in size.stdout.splitlines()[2:]
                     if len(l.split()) >= 2 and l.split()[1].isdigit())
     res["flash"] = sum(sections.get(s, 0) for s in (".text", ".ARM.exidx", ".data"))
+    ci = glob.glob(os.path.join(build, f"m4-{v}", "lib", "**", "*.ci"), recursive=True)
+    if not ci:
+        return res, f"V={v}: no call graph (.ci files) under {build}/m4-{v}/lib"
+    # optri_rig_triangulate/paper: the function is the part before the slash.
+    res["graph"] = stack_graph.bounds(ci, sorted({n.split("/")[0] for n in res["stack"]}))
     return res, None
 
 
@@ -97,16 +107,21 @@ def main():
                   f"sizeof rig/result/options {res['sizeof']}; cycles a point {res['cycles']}")
             for name, depth in res["stack"].items():
                 b = budget.get(name, {}).get(v)
+                g = res["graph"][name.split("/")[0]]
                 if b is None:
                     errors.append(f"V={v}: {name} has no budget in {args.readme}")
                 elif depth > b:
                     errors.append(f"V={v}: {name} took {depth} B of stack, over its budget of {b} B")
-                print(f"  stack {name:32s} {depth:7d} B  (budget {b})")
+                elif g > b:
+                    errors.append(f"V={v}: {name} may take {g} B of stack along its call graph, "
+                                  f"over its budget of {b} B")
+                print(f"  stack {name:32s} {depth:7d} B painted, {g:7d} B call graph (budget {b})")
     if args.table and results:
         vs = sorted(results)
         print("| entry point | " + " | ".join(f"V = {v}" for v in vs) + " |")
         for name in results[vs[0]]["stack"]:
-            print(f"| `{name}` | " + " | ".join(str(results[v]["stack"][name]) for v in vs) + " |")
+            print(f"| `{name}` | " + " | ".join(
+                f'{results[v]["stack"][name]} / {results[v]["graph"][name.split("/")[0]]}' for v in vs) + " |")
         print("flash " + " ".join(str(results[v]["flash"]) for v in vs))
     for e in errors:
         print("FAIL " + e)

@@ -10,6 +10,11 @@ project(optri_m4 C)
 set(OPTRI_M4_CASES_DIR "" CACHE PATH "Folder of m4_cases.h (written by make_cases on the host)")
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../../../lib ${CMAKE_BINARY_DIR}/lib)
 
+# GCC's call graph with each frame's size (a .ci file beside each object):
+# run_m4_check.py adds the frames up along it (stack_graph.py), the static
+# bound beside the depth the run paints.
+target_compile_options(optri_objects PRIVATE -fcallgraph-info=su)
+
 set(_ld ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld)
 foreach(_fw check min)
   add_executable(optri_m4_${_fw} ${_fw}.c startup.c)
