@@ -477,7 +477,9 @@ OPTRI_API optri_status_t optri_rig_covariance(const optri_rig_t *rig, const optr
 /*
  * One-shot convenience: optri_rig_init() followed by optri_rig_triangulate().
  * Prefer the rig for more than a few points.  A rig error is returned (and
- * stored in res->status) as is.
+ * stored in res->status) as is.  The rig is on this call's stack
+ * (sizeof(optri_rig_t): 31 KB at OPTRI_MAX_VIEWS = 16, lib/README.md "Stack
+ * budget"); where stack is short, keep a rig and call optri_rig_triangulate().
  */
 OPTRI_API optri_status_t optri_triangulate(int n_views, const double P_pix[][3][4],
                                            const double x_pix[][2], const optri_options_t *opt,
