@@ -54,6 +54,10 @@ if(OPTRI_BUILD_DAEMON)
     optrid/handler.cpp
     optrid/workers.cpp
     optrid/status.cpp
+    optrid/receive_socket.cpp
+    optrid/priority.cpp
+    optrid/log_reader.cpp
+    optrid/fleet.cpp
     optrid/loop.cpp
     optrid/options.cpp)
   set_target_properties(optrid_core PROPERTIES

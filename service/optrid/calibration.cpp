@@ -5,7 +5,11 @@
 #include "calibration.hpp"
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
+#include <climits>
+#include <cstdint>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -176,9 +180,47 @@ CalibrationLimits calibration_limits()
     return CalibrationLimits{kMaxCamerasPerRig, kMaxDistortion};
 }
 
+bool version_ok(int64_t version, std::string *why)
+{
+    if (version >= 0)
+        return true;
+    *why = "version " + std::to_string(version) +
+           " is negative: versions are 0 or more (-1 is what an answer says when no rig was "
+           "used)";
+    return false;
+}
+
+bool check_update(const Rig &current, const Rig &update, bool *repeat, std::string *why)
+{
+    *repeat = false;
+    const std::string rig = "rig " + quoted(update.name);
+    if (update.version < current.version) {
+        *why = rig + ": version " + std::to_string(update.version) +
+               " is older than the version in use, " + std::to_string(current.version) +
+               ": a new calibration needs a higher version";
+        return false;
+    }
+    if (update.version == current.version) {
+        if (same_cameras(current, update)) {
+            *repeat = true;
+            return true;
+        }
+        *why = rig + ": version " + std::to_string(update.version) +
+               " is in use with other cameras: a changed calibration needs a higher version "
+               "(else two geometries would answer as one version)";
+        return false;
+    }
+    return true;
+}
+
 bool same_rig(const Rig &a, const Rig &b)
 {
-    if (a.name != b.name || a.version != b.version || a.cameras.size() != b.cameras.size())
+    return a.version == b.version && same_cameras(a, b);
+}
+
+bool same_cameras(const Rig &a, const Rig &b)
+{
+    if (a.name != b.name || a.cameras.size() != b.cameras.size())
         return false;
     for (size_t i = 0; i < a.cameras.size(); ++i) {
         const Camera &x = a.cameras[i], &y = b.cameras[i];
@@ -205,6 +247,10 @@ bool rig_from_message(const RigCalibrationFields &msg, std::shared_ptr<const Rig
     }
     if (msg.cameras.empty()) {
         *error = where + ": no cameras";
+        return false;
+    }
+    if (!version_ok(msg.version, error)) {
+        *error = where + ": " + *error;
         return false;
     }
     auto rig = std::make_shared<Rig>();
@@ -454,18 +500,167 @@ bool read_camera_spec(const cv::FileNode &n, CameraSpec *spec, ReadError *err)
     return true;
 }
 
+/* Far above any rig file (1024 rigs of 128 cameras fit in a few MB). */
+constexpr long kMaxFileBytes = 256L << 20;
+
+const char *const kFileKinds = "a calibration file is YAML (%YAML:1.0), JSON or XML holding a "
+                               "sequence \"rigs\"";
+
+bool read_text(const std::string &path, std::string *text, std::string *error)
+{
+    FILE *f = std::fopen(path.c_str(), "rb");
+    if (f == nullptr) {
+        *error = path + ": cannot open: " + std::strerror(errno);
+        return false;
+    }
+    text->clear();
+    char buf[65536];
+    size_t got;
+    while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) {
+        if ((long)(text->size() + got) > kMaxFileBytes) {
+            std::fclose(f);
+            *error = path + ": larger than " + std::to_string(kMaxFileBytes >> 20) + " MiB; " +
+                     kFileKinds;
+            return false;
+        }
+        text->append(buf, got);
+    }
+    const bool failed = std::ferror(f) != 0;
+    std::fclose(f);
+    if (failed) {
+        *error = path + ": cannot read: " + std::strerror(errno);
+        return false;
+    }
+    return true;
+}
+
+/* The characters of a YAML / JSON / XML scalar outside quotes. */
+bool scalar_char(char c)
+{
+    return std::isalnum((unsigned char)c) || c == '_' || c == '.' || c == '+' || c == '-';
+}
+
+bool integer_literal(const std::string &tok)
+{
+    size_t i = (tok[0] == '+' || tok[0] == '-') ? 1 : 0;
+    if (i >= tok.size())
+        return false;
+    const bool hex = tok.size() > i + 2 && tok[i] == '0' && (tok[i + 1] == 'x' || tok[i + 1] == 'X');
+    for (size_t j = hex ? i + 2 : i; j < tok.size(); ++j)
+        if (!(hex ? std::isxdigit((unsigned char)tok[j]) : std::isdigit((unsigned char)tok[j])))
+            return false;
+    return true;
+}
+
+/*
+ * OpenCV's FileStorage keeps integers in 32 bits and converts a larger
+ * literal without a word: 1000000000000 becomes -727379968, and
+ * 9223372036854775808 becomes -1, in a key (width, version) and in a
+ * matrix's data alike.  So every integer literal of the file, outside
+ * quotes and comments, is checked here first.
+ */
+bool integers_fit(const std::string &path, const std::string &text, std::string *error)
+{
+    int line = 1;
+    const size_t n = text.size();
+    for (size_t i = 0; i < n;) {
+        const char c = text[i];
+        if (c == '\n') {
+            line++, i++;
+        } else if (c == '"' || c == '\'') {
+            for (i++; i < n && text[i] != c; ++i) {
+                if (text[i] == '\n')
+                    line++;
+                if (c == '"' && text[i] == '\\' && i + 1 < n)
+                    i++;
+            }
+            i++;
+        } else if (c == '#' && (i == 0 || std::isspace((unsigned char)text[i - 1]))) {
+            while (i < n && text[i] != '\n')
+                i++;
+        } else if (text.compare(i, 4, "<!--") == 0) {
+            for (i += 4; i < n && text.compare(i, 3, "-->") != 0; ++i)
+                if (text[i] == '\n')
+                    line++;
+            i += 3;
+        } else if (scalar_char(c)) {
+            size_t j = i;
+            while (j < n && scalar_char(text[j]))
+                j++;
+            const std::string tok = text.substr(i, j - i);
+            if (integer_literal(tok)) {
+                errno = 0;
+                const long long v = std::strtoll(tok.c_str(), nullptr, 0);
+                if (errno == ERANGE || v < INT32_MIN || v > INT32_MAX) {
+                    size_t b = text.rfind('\n', i), e = text.find('\n', i);
+                    b = b == std::string::npos ? 0 : b + 1;
+                    std::string shown = text.substr(b, e == std::string::npos ? e : e - b);
+                    while (!shown.empty() && std::isspace((unsigned char)shown.front()))
+                        shown.erase(shown.begin());
+                    *error = path + ": line " + std::to_string(line) + " (" + shown +
+                             "): the integer " + tok + " is outside " + std::to_string(INT32_MIN) +
+                             " .. " + std::to_string(INT32_MAX) +
+                             ", which OpenCV's FileStorage would silently change (it keeps "
+                             "integers in 32 bits); a matrix entry can be written as a real, "
+                             "e.g. 1e12";
+                    return false;
+                }
+            }
+            i = j;
+        } else {
+            i++;
+        }
+    }
+    return true;
+}
+
+/* What a file must be before OpenCV parses it: text, not empty, with
+ * integers OpenCV can hold. */
+bool check_text(const std::string &path, const std::string &text, std::string *error)
+{
+    if (text.empty()) {
+        *error = path + ": is empty; " + kFileKinds;
+        return false;
+    }
+    bool blank = true;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const unsigned char c = (unsigned char)text[i];
+        if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "0x%02x", c);
+            *error = path + ": is not a text file (byte " + hex + " at offset " +
+                     std::to_string(i) + "); " + kFileKinds;
+            return false;
+        }
+        blank = blank && std::isspace(c);
+    }
+    if (blank) {
+        *error = path + ": holds only white space; " + kFileKinds;
+        return false;
+    }
+    return integers_fit(path, text, error);
+}
+
+/* OpenCV's parse error without its source location: a parsing error
+ * carries "file(line): problem" in its function field. */
+std::string opencv_reason(const cv::Exception &e)
+{
+    std::string why = e.code == cv::Error::StsParseError ? e.func : e.err;
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' '))
+        why.pop_back();
+    return why.empty() ? e.msg : why;
+}
+
 } // namespace
 
 bool load_calibration_file(const std::string &path, Calibration *out, std::string *error)
 {
     out->clear();
-    /* OpenCV would log its own "Can't open file" line: say it once, here. */
-    FILE *probe = std::fopen(path.c_str(), "rb");
-    if (probe == nullptr) {
-        *error = path + ": cannot open: " + std::strerror(errno);
+    /* Read and checked here first: OpenCV would log its own "Can't open
+     * file" line, assert on an empty file, and change large integers. */
+    std::string text;
+    if (!read_text(path, &text, error) || !check_text(path, text, error))
         return false;
-    }
-    std::fclose(probe);
     cv::FileStorage fs;
     try {
         if (!fs.open(path, cv::FileStorage::READ)) {
@@ -473,10 +668,7 @@ bool load_calibration_file(const std::string &path, Calibration *out, std::strin
             return false;
         }
     } catch (const cv::Exception &e) {
-        std::string msg = e.msg;
-        while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
-            msg.pop_back();
-        *error = path + ": not a valid FileStorage file: " + msg;
+        *error = path + ": is not YAML, JSON or XML that OpenCV can read: " + opencv_reason(e);
         return false;
     }
     const cv::FileNode rigs = fs["rigs"];
@@ -524,6 +716,10 @@ bool load_calibration_file(const std::string &path, Calibration *out, std::strin
         }
         int version = 1;
         if (!rn["version"].isNone() && !read_int(rn["version"], "version", &version, &err)) {
+            *error = where + ": key \"version\": " + err.problem;
+            return false;
+        }
+        if (!version_ok(version, &err.problem)) {
             *error = where + ": key \"version\": " + err.problem;
             return false;
         }

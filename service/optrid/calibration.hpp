@@ -111,8 +111,25 @@ bool rig_from_message(const RigCalibrationFields &msg, std::shared_ptr<const Rig
 /* Limits for parse_rig_calibration(). */
 CalibrationLimits calibration_limits();
 
-/* Two rigs hold the same cameras and version (an update that repeats the
- * current calibration changes nothing, and keeps the cached core rigs). */
+/* The rule for a rig's version, from a file or a message: 0 or more (an
+ * answer's calibration_version -1 means "no rig used").  false with *why. */
+bool version_ok(int64_t version, std::string *why);
+
+/*
+ * Whether a live update may replace the calibration in use of the same rig:
+ *   - a higher version: yes;
+ *   - the same version with the same cameras: a repeat (*repeat = true),
+ *     which changes nothing and keeps the cached core rigs;
+ *   - the same version with other cameras, or a lower version: no, with
+ *     *why naming the rule (two geometries must never answer as one
+ *     version, and an old calibration must not come back).
+ */
+bool check_update(const Rig &current, const Rig &update, bool *repeat, std::string *why);
+
+/* Two rigs hold the same name and cameras (geometry, lens, image size). */
+bool same_cameras(const Rig &a, const Rig &b);
+
+/* The same cameras and the same version. */
 bool same_rig(const Rig &a, const Rig &b);
 
 } // namespace optrid

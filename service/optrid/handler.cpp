@@ -67,7 +67,8 @@ void fill_header(const Check &check, int64_t out_seq, optri_points3d_t *msg)
 /* The answer to a keypoint_tracks_t: its header from the check, and the
  * arrays of a job (NULL: no points). */
 void encode_tracks(const Check &check, const Job *job, int64_t out_seq, int8_t message_status,
-                   const std::string &detail, int32_t latency_us, std::vector<uint8_t> *out)
+                   const std::string &detail, int32_t latency_us, const std::string &daemon,
+                   std::vector<uint8_t> *out)
 {
     optri_track_points_t msg = {};
     int8_t cams[kMaxTrackCameras] = {};
@@ -128,6 +129,7 @@ void encode_tracks(const Check &check, const Job *job, int64_t out_seq, int8_t m
     msg.message_status = message_status;
     msg.latency_us = latency_us;
     msg.detail = const_cast<char *>(detail.c_str());
+    msg.daemon = const_cast<char *>(daemon.c_str());
     int size = optri_track_points_t_encoded_size(&msg);
     out->resize((size_t)size);
     int n = optri_track_points_t_encode(out->data(), 0, size, &msg);
@@ -283,7 +285,7 @@ void Handler::answer_without_points(const Check &check, int8_t message_status,
     const std::string &why = message_status ? detail : check.detail;
     const int32_t lat = latency(recv_utime, now);
     if (check.tracks) {
-        encode_tracks(check, nullptr, out_seq, st, why, lat, out);
+        encode_tracks(check, nullptr, out_seq, st, why, lat, config_.daemon_id, out);
     } else {
         optri_points3d_t msg = {};
         fill_header(check, out_seq, &msg);
@@ -291,6 +293,7 @@ void Handler::answer_without_points(const Check &check, int8_t message_status,
         msg.message_status = st;
         msg.detail = const_cast<char *>(why.c_str());
         msg.latency_us = lat;
+        msg.daemon = const_cast<char *>(config_.daemon_id.c_str());
         encode(msg, out);
     }
 
@@ -444,7 +447,7 @@ void Handler::finish(Job *job, int64_t out_seq, int64_t now, std::vector<uint8_t
     if (job->check.tracks) {
         const int32_t lat = latency(job->recv_utime, now);
         encode_tracks(job->check, job, out_seq, OPTRI_POINTS3D_T_MESSAGE_OK, std::string(), lat,
-                      out);
+                      config_.daemon_id, out);
         *outcome = Outcome();
         outcome->message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
         outcome->seq_known = true;
@@ -471,6 +474,7 @@ void Handler::finish(Job *job, int64_t out_seq, int64_t now, std::vector<uint8_t
     msg.message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
     msg.latency_us = latency(job->recv_utime, now);
     msg.detail = const_cast<char *>("");
+    msg.daemon = const_cast<char *>(config_.daemon_id.c_str());
     encode(msg, out);
 
     *outcome = Outcome();

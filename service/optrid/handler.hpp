@@ -53,6 +53,9 @@ struct HandlerConfig {
     /* The core's options; n_threads is ignored (the loop spreads work over
      * its own threads, each batch call runs on one). */
     optri_options_t options = optri_options_default();
+    /* Every answer carries it (points3d_t.daemon): "host:pid", as in the
+     * daemon's status. */
+    std::string daemon_id;
 };
 
 /* A received message, and what it is to be processed with. */

@@ -95,12 +95,14 @@ void print_usage(FILE *fp)
         "                              (required; see the README for the format)\n"
         "  --check                     read and check FILE, print the rigs, exit\n"
         "  --lcm-url URL               LCM to receive from [LCM's default: $LCM_DEFAULT_URL,\n"
-        "                              else udpm://239.255.76.67:7667?ttl=0].  A\n"
-        "                              file://LOG?mode=r input is processed offline: as\n"
+        "                              else udpm://239.255.76.67:7667?ttl=0].  A udpm://\n"
+        "                              URL without recv_buf_size gets one for the queue\n"
+        "                              (128 KiB a queued message, at least 8 MiB).  A\n"
+        "                              file://LOG[?mode=r] input is processed offline: as\n"
         "                              fast as the workers go (speed=0 unless given), and\n"
-        "                              the daemon exits 0 at the end of the log\n"
+        "                              the daemon exits at the end of the log\n"
         "  --output-url URL            LCM to publish answers and statuses to [the same]\n"
-        "                              e.g. file://OUT.log?mode=w\n"
+        "                              e.g. file://OUT.log?mode=w (never an input file)\n"
         "  --input REGEX               input channels, LCM regex (whole name) [%s]\n"
         "  --output NAME               answer channel [the input channel with TRIPLETS or\n"
         "                              TRACKS replaced by POINTS, or with _POINTS appended]\n"
@@ -119,12 +121,13 @@ void print_usage(FILE *fp)
         "  -h, --help                  print this help and exit\n"
         "      --version               print the version and exit\n"
         "\n"
-        "SIGINT, SIGTERM: stop receiving, finish what was received, publish a last\n"
-        "status (exiting = 1), exit 0.  A second signal answers what is still queued\n"
-        "MESSAGE_OVERLOADED.\n"
+        "SIGINT, SIGTERM: stop receiving once what LCM's queue and the socket hold is\n"
+        "received, finish it, publish a last status (exiting = 1), exit 0.  A second\n"
+        "signal answers what is still queued or arriving MESSAGE_OVERLOADED.\n"
         "\n"
-        "Exit status: 0 a clean stop or the end of an offline input; 1 LCM failed;\n"
-        "2 a usage error or a calibration file that cannot be used.\n",
+        "Exit status: 0 a clean stop or the end of a whole offline log; 1 LCM failed;\n"
+        "2 a usage error or a calibration file that cannot be used; 3 the offline log\n"
+        "is damaged (each place named by byte offset; what could be read is answered).\n",
         d.input_regex.c_str(), d.calibration_channel.c_str(), d.status_channel.c_str(),
         d.status_period_s, online_cpus(), d.queue_capacity, (long long)HandlerConfig().max_points);
 }

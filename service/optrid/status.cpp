@@ -101,13 +101,18 @@ int32_t percentile(std::vector<int32_t> &v, double q)
 void Stats::make_status(const StatusContext &ctx, std::vector<uint8_t> *out)
 {
     const int64_t now = now_utime();
-    std::vector<char *> channel_names, rig_names;
+    std::vector<char *> channel_names, rig_names, overlap_daemons, overlap_channels;
     std::vector<int64_t> channel_received, channel_gaps, versions;
     if (ctx.channels)
         for (const ChannelCounts &c : *ctx.channels) {
             channel_names.push_back(const_cast<char *>(c.name.c_str()));
             channel_received.push_back(c.received);
             channel_gaps.push_back(c.gaps);
+        }
+    if (ctx.overlaps)
+        for (const auto &o : *ctx.overlaps) {
+            overlap_daemons.push_back(const_cast<char *>(o.first.c_str()));
+            overlap_channels.push_back(const_cast<char *>(o.second.c_str()));
         }
     if (ctx.calibration)
         for (const auto &kv : *ctx.calibration) {
@@ -155,6 +160,12 @@ void Stats::make_status(const StatusContext &ctx, std::vector<uint8_t> *out)
     s.calibration_updates = calibration_updates_;
     s.calibration_rejected = calibration_rejected_;
     s.calibration_error = const_cast<char *>(calibration_error_.c_str());
+    s.receive_buffer_bytes = ctx.receive_buffer_bytes;
+    s.kernel_drops = ctx.kernel_drops;
+    s.num_overlaps = (int32_t)overlap_daemons.size();
+    s.overlap_daemon = overlap_daemons.data();
+    s.overlap_channel = overlap_channels.data();
+    s.input_error = const_cast<char *>(ctx.input_error.c_str());
 
     int size = optri_daemon_status_t_encoded_size(&s);
     out->resize((size_t)size);

@@ -28,7 +28,7 @@ constexpr size_t kLatencySamples = 1 << 14;
 struct ChannelCounts {
     std::string name;
     int64_t received = 0;
-    int64_t gaps = 0;
+    int64_t gaps = 0; /* -1: not counted (the lumped "(other channels)") */
 };
 
 /* Everything else the status needs from the loop. */
@@ -42,6 +42,12 @@ struct StatusContext {
     bool exiting = false;
     const std::vector<ChannelCounts> *channels = nullptr;
     const Calibration *calibration = nullptr;
+    /* The udpm:// receive socket (0 and -1 without one). */
+    int32_t receive_buffer_bytes = 0;
+    int64_t kernel_drops = -1;
+    /* Other daemons answering channels this one serves: (daemon, channel). */
+    const std::vector<std::pair<std::string, std::string>> *overlaps = nullptr;
+    std::string input_error; /* a damaged offline log */
 };
 
 class Stats

@@ -341,6 +341,11 @@ ParseResult parse_tracks(const uint8_t *data, size_t size, int64_t max_points, i
     }
     *view = v;
     *header = HeaderState::decoded;
+    /* A flag: any other value is a broken publisher, not a request. */
+    if (v.covariance != 0 && v.covariance != 1) {
+        *detail = "covariance is " + std::to_string(v.covariance) + " (0 or 1)";
+        return ParseResult::malformed;
+    }
     /* Per point: an int64 id, an int32 mask and 2 floats per camera. */
     ParseResult pr =
         check_arrays(v.num_points, max_points, 8 + 4 + 8 * (size_t)v.num_cameras, r.remaining(),
@@ -397,7 +402,7 @@ bool parse_points3d(const uint8_t *data, size_t size, Points3dView *view, std::s
         *detail = r.ok() ? "num_points is " + std::to_string(v.num_points) : r.error();
         return false;
     }
-    /* 8 + 24 + 4 + 1 bytes per point, and at least 1 + 4 + 5 after them. */
+    /* 8 + 24 + 4 + 1 bytes per point, and at least 1 + 4 + 5 + 5 after them. */
     const size_t n = (size_t)v.num_points;
     if (n > r.remaining() / 37) {
         *detail = "num_points " + std::to_string(n) + " does not fit in the message";
@@ -410,6 +415,7 @@ bool parse_points3d(const uint8_t *data, size_t size, Points3dView *view, std::s
     r.i8(&v.message_status);
     r.i32(&v.latency_us);
     r.string(&v.detail);
+    r.string(&v.daemon);
     if (!r.ok()) {
         *detail = r.error();
         return false;
@@ -419,6 +425,49 @@ bool parse_points3d(const uint8_t *data, size_t size, Points3dView *view, std::s
         return false;
     }
     *view = v;
+    return true;
+}
+
+bool parse_status_summary(const uint8_t *data, size_t size, size_t max_channels,
+                          StatusSummary *out, std::string *detail)
+{
+    *out = StatusSummary();
+    int64_t fp = 0;
+    if (!wire_fingerprint(data, size, &fp) || fp != fingerprint_daemon_status()) {
+        *detail = "not an optri.daemon_status_t";
+        return false;
+    }
+    WireReader r(data + 8, size - 8);
+    int64_t skip64;
+    int8_t exiting = 0;
+    std::string_view daemon, regex;
+    r.i64(&skip64); /* utime */
+    r.string(&daemon);
+    r.string(&regex);
+    r.i64(&skip64); /* uptime_us */
+    r.i8(&exiting);
+    /* received .. ignored (10), points .. points_failed (4) */
+    for (int k = 0; k < 14; ++k)
+        r.i64(&skip64);
+    r.i64(&out->interval_us);
+    r.skip(2 * 8 + 6 * 4); /* two rates; latencies, queue and threads */
+    int32_t num_channels = 0;
+    r.i32(&num_channels);
+    if (!r.ok() || num_channels < 0) {
+        *detail = r.ok() ? "num_channels is " + std::to_string(num_channels) : r.error();
+        return false;
+    }
+    out->daemon = std::string(daemon);
+    out->exiting = exiting != 0;
+    for (int32_t i = 0; i < num_channels && r.ok(); ++i) {
+        std::string_view ch;
+        if (r.string(&ch) && out->channels.size() < max_channels)
+            out->channels.emplace_back(ch);
+    }
+    if (!r.ok()) {
+        *detail = r.error();
+        return false;
+    }
     return true;
 }
 

@@ -166,6 +166,7 @@ struct Points3dView {
     int8_t message_status = 0;
     int32_t latency_us = 0;
     std::string_view detail;
+    std::string_view daemon; /* the answering daemon's id */
 
     int64_t point_id_at(size_t i) const;
     void xyz_at(size_t i, double X[3]) const;
@@ -174,6 +175,21 @@ struct Points3dView {
 
 /* Parse a points3d_t (every byte accounted for); false with *detail. */
 bool parse_points3d(const uint8_t *data, size_t size, Points3dView *view, std::string *detail);
+
+/* What a daemon learns from another daemon's daemon_status_t: who it is,
+ * whether it is leaving, and the input channels it has answered.  The
+ * fields after the channel list are not read. */
+struct StatusSummary {
+    std::string daemon;
+    bool exiting = false;
+    int64_t interval_us = 0;
+    std::vector<std::string> channels;
+};
+
+/* Parse the start of a daemon_status_t up to its channel list; false with
+ * *detail.  At most max_channels names are kept. */
+bool parse_status_summary(const uint8_t *data, size_t size, size_t max_channels,
+                          StatusSummary *out, std::string *detail);
 
 /* A camera_t as decoded, before it is checked (calibration.hpp does that). */
 struct CameraFields {

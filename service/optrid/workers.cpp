@@ -24,7 +24,8 @@ constexpr size_t kMinChunk = 256;
 
 } // namespace
 
-WorkerPool::WorkerPool(const Handler &handler, AnswerSink *sink, int threads, size_t capacity)
+WorkerPool::WorkerPool(const Handler &handler, AnswerSink *sink, int threads, size_t capacity,
+                       std::function<void()> on_start)
     : handler_(handler), sink_(sink), capacity_(capacity ? capacity : 1)
 {
     if (threads < 1)
@@ -39,7 +40,11 @@ WorkerPool::WorkerPool(const Handler &handler, AnswerSink *sink, int threads, si
     sigfillset(&all);
     pthread_sigmask(SIG_BLOCK, &all, &old);
     for (int i = 0; i < threads; ++i)
-        threads_.emplace_back([this] { run(); });
+        threads_.emplace_back([this, on_start] {
+            if (on_start)
+                on_start();
+            run();
+        });
     pthread_sigmask(SIG_SETMASK, &old, nullptr);
 }
 

@@ -20,6 +20,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -54,8 +55,10 @@ class AnswerSink
 class WorkerPool
 {
   public:
-    /* Starts `threads` workers (>= 1). */
-    WorkerPool(const Handler &handler, AnswerSink *sink, int threads, size_t capacity);
+    /* Starts `threads` workers (>= 1); each runs on_start first (the
+     * daemon lowers the workers' priority there, priority.hpp). */
+    WorkerPool(const Handler &handler, AnswerSink *sink, int threads, size_t capacity,
+               std::function<void()> on_start = {});
     ~WorkerPool();
 
     /* An empty item, with a buffer from earlier messages when there is one. */

@@ -63,7 +63,9 @@ endif()
 find_program(OPTRI_LCM_LOGGER lcm-logger REQUIRED)
 find_program(OPTRI_LCM_LOGPLAYER lcm-logplayer REQUIRED)
 
-set(_e2e_cases load malformed calibration two_daemons signals logs replay startup)
+set(_e2e_cases load load_stock_buffer bursts kernel_drops malformed calibration two_daemons
+  overlapping_daemons many_channels signals logs log_safety damaged_logs replay
+  startup)
 foreach(_case IN LISTS _e2e_cases)
   add_test(NAME optrid.e2e.${_case}
     COMMAND ${_e2e_python} ${CMAKE_CURRENT_SOURCE_DIR}/e2e.py ${_case}

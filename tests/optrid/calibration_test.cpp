@@ -293,6 +293,85 @@ START_TEST(each_rig_object_has_its_own_uid)
 }
 END_TEST
 
+START_TEST(files_that_are_not_text_or_hold_integers_opencv_would_change_are_refused)
+{
+    std::string d = work_dir();
+    write_file(d + "/empty.yaml", "");
+    expect_error(d + "/empty.yaml", {"empty.yaml", "is empty", "YAML"});
+    write_file(d + "/blank.yaml", "  \n\t\n");
+    expect_error(d + "/blank.yaml", {"blank.yaml", "only white space"});
+    write_file(d + "/binary.yaml", std::string("%YAML:1.0\n\x01\x02garbage", 16));
+    expect_error(d + "/binary.yaml", {"binary.yaml", "not a text file", "0x01", "offset 10"});
+    write_file(d + "/garbage.yaml", "this is not a calibration { [\n");
+    expect_error(d + "/garbage.yaml", {"garbage.yaml", "YAML, JSON or XML"});
+    /* OpenCV keeps integers in 32 bits: 1e12 as an integer would come back
+     * as -727379968, and 2^63 as -1 (the version that means "no rig"). */
+    std::string path = one_camera_file("wide.yaml", std::string("{ name: c1, width: 1000000000000, ") +
+                                                        kGoodK + ", " + kGoodR + ", " + kGoodT +
+                                                        " }");
+    expect_error(path, {path, "line 7", "the integer 1000000000000 is outside", "32 bits"});
+    write_file(d + "/v63.yaml",
+               "%YAML:1.0\n---\nrigs:\n"
+               "  - { name: a, version: 9223372036854775808, cameras: [ { name: c, P: "
+               "[1,0,0,0,0,1,0,0,0,0,1,0] } ] }\n");
+    expect_error(d + "/v63.yaml", {"line 4", "9223372036854775808 is outside"});
+    write_file(d + "/v23.yaml",
+               "%YAML:1.0\n---\nrigs:\n"
+               "  - { name: a, version: 1e23, cameras: [ { name: c, P: "
+               "[1,0,0,0,0,1,0,0,0,0,1,0] } ] }\n");
+    expect_error(d + "/v23.yaml", {"rig \"a\"", "key \"version\"", "integer"});
+    write_file(d + "/vneg.yaml",
+               "%YAML:1.0\n---\nrigs:\n"
+               "  - { name: a, version: -1, cameras: [ { name: c, P: "
+               "[1,0,0,0,0,1,0,0,0,0,1,0] } ] }\n");
+    expect_error(d + "/vneg.yaml", {"rig \"a\"", "version -1 is negative"});
+    /* A large value written as a real is fine where a real is meant. */
+    std::string real = one_camera_file("real.yaml", std::string("{ name: c1, ") +
+                                                        "K: [1e12, 0, 320, 0, 1e12, 240, 0, 0, 1], " +
+                                                        kGoodR + ", " + kGoodT + " }");
+    optrid::Calibration cal;
+    std::string error;
+    ck_assert_msg(optrid::load_calibration_file(real, &cal, &error), "%s", error.c_str());
+}
+END_TEST
+
+START_TEST(a_live_update_needs_a_higher_version_unless_it_repeats_the_rig)
+{
+    auto cams = test_cameras();
+    optrid::RigCalibrationFields f;
+    std::string error;
+    auto rig_of = [&](int64_t version, double shift) {
+        auto m = test_rig_message("live", cams, version);
+        m.cameras[1].t[0] += shift;
+        auto b = encode(m);
+        ck_assert(optrid::parse_rig_calibration(b.data(), b.size(), optrid::calibration_limits(),
+                                                &f, &error));
+        std::shared_ptr<const optrid::Rig> r;
+        ck_assert_msg(optrid::rig_from_message(f, &r, &error), "%s", error.c_str());
+        return r;
+    };
+    auto current = rig_of(5, 0.0);
+    bool repeat = true;
+    std::string why;
+    ck_assert(optrid::check_update(*current, *rig_of(6, 0.3), &repeat, &why) && !repeat);
+    ck_assert(optrid::check_update(*current, *rig_of(5, 0.0), &repeat, &why) && repeat);
+    ck_assert(!optrid::check_update(*current, *rig_of(5, 0.3), &repeat, &why));
+    ck_assert_msg(why.find("version 5 is in use with other cameras") != std::string::npos, "%s",
+                  why.c_str());
+    ck_assert(!optrid::check_update(*current, *rig_of(4, 0.0), &repeat, &why));
+    ck_assert_msg(why.find("version 4 is older than the version in use, 5") != std::string::npos,
+                  "%s", why.c_str());
+    /* A negative version in a message is refused as in a file. */
+    auto m = test_rig_message("live", cams, -1);
+    auto b = encode(m);
+    ck_assert(optrid::parse_rig_calibration(b.data(), b.size(), optrid::calibration_limits(), &f,
+                                            &error));
+    std::shared_ptr<const optrid::Rig> r;
+    ck_assert(!optrid::rig_from_message(f, &r, &error) ||
+              !optrid::version_ok(r->version, &why));
+}
+END_TEST
+
 int main()
 {
     Suite *s = suite_create("optrid calibration");
@@ -305,6 +384,8 @@ int main()
     tcase_add_test(tc, a_left_handed_world_frame_is_accepted);
     tcase_add_test(tc, rig_messages_become_rigs_and_errors_name_the_camera);
     tcase_add_test(tc, each_rig_object_has_its_own_uid);
+    tcase_add_test(tc, files_that_are_not_text_or_hold_integers_opencv_would_change_are_refused);
+    tcase_add_test(tc, a_live_update_needs_a_higher_version_unless_it_repeats_the_rig);
     suite_add_tcase(s, tc);
     return optri_test::run_suite(s);
 }

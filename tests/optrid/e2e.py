@@ -26,6 +26,7 @@ import argparse
 import os
 import random
 import signal
+import socket
 import struct
 import subprocess
 import sys
@@ -33,7 +34,11 @@ import threading
 import time
 
 NS_PREFIX = "optri-e2e-"
+# The test's own clients (publishers, subscribers) ask for a large socket
+# buffer; optrid is started as a user starts it, on LCM's default URL
+# (DEFAULT_URL, without recv_buf_size: optrid chooses its own).
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0"
 
 
 class TestFailure(Exception):
@@ -286,10 +291,13 @@ def decode_points(buf):
     o += n
     mstatus, latency, dlen = struct.unpack_from(">biI", buf, o)
     detail = buf[o + 9:o + 9 + dlen - 1].decode()
-    check(o + 9 + dlen == len(buf), "answer length mismatch")
+    o += 9 + dlen
+    (ilen,) = struct.unpack_from(">I", buf, o)
+    daemon = buf[o + 4:o + 4 + ilen - 1].decode()
+    check(o + 4 + ilen == len(buf), "answer length mismatch")
     return dict(utime=utime, seq=seq, rig=rig, cameras=cams, out_seq=out_seq, version=version,
                 n=n, point_id=pid, xyz=xyz, err=err, status=st, message_status=mstatus,
-                latency_us=latency, detail=detail)
+                latency_us=latency, detail=detail, daemon=daemon)
 
 
 def check_codec():
@@ -310,12 +318,13 @@ def check_codec():
     a.xyz = [[1.5, 2.5, 3.5], [4.0, -5.0, 6.25]]
     a.err_px2 = [0.5, 0.25]
     a.status = [0, -3]
-    a.message_status, a.latency_us, a.detail = 0, 1234, "why"
+    a.message_status, a.latency_us, a.detail, a.daemon = 0, 1234, "why", "h:42"
     d = decode_points(a.encode())
     check(d["seq"] == 8 and d["rig"] == "r" and d["cameras"] == (3, 4, 5) and d["out_seq"] == 7
           and d["version"] == 6 and list(d["point_id"]) == [1, 2]
           and d["xyz"].tolist() == a.xyz and d["err"].tolist() == a.err_px2
-          and list(d["status"]) == [0, -3] and d["latency_us"] == 1234 and d["detail"] == "why",
+          and list(d["status"]) == [0, -3] and d["latency_us"] == 1234 and d["detail"] == "why"
+          and d["daemon"] == "h:42",
           "the test's decoder disagrees with lcm-gen's")
 
 
@@ -330,15 +339,27 @@ def hostile_signals():
     signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
 
 
+def daemon_env():
+    """The environment of a daemon started as a user starts it: LCM's
+    default URL, whatever the shell that runs the tests exports."""
+    env = dict(os.environ)
+    env.pop("LCM_DEFAULT_URL", None)
+    return env
+
+
 class Daemon:
-    def __init__(self, args, name, config, *extra):
+    """optrid as a user starts it: no --lcm-url (LCM's default, udpm with
+    no recv_buf_size), SIGINT and SIGTERM inherited ignored and blocked.
+    `extra` may add options (a case that needs another URL says so)."""
+
+    def __init__(self, args, name, config, *extra, threads=2):
         self.name = name
         self.stderr_path = os.path.join(args.work, f"{name}.stderr")
         self.err = open(self.stderr_path, "w")
-        cmd = [args.optrid, "--config", config, "--lcm-url", URL, "--status-period", "0.2",
-               "--threads", "2"] + list(extra)
+        cmd = [args.optrid, "--config", config, "--status-period", "0.2",
+               "--threads", str(threads)] + list(extra)
         note(f"start {name}: {' '.join(cmd)}")
-        self.proc = subprocess.Popen(cmd, stdout=self.err, stderr=self.err,
+        self.proc = subprocess.Popen(cmd, stdout=self.err, stderr=self.err, env=daemon_env(),
                                      preexec_fn=hostile_signals)
 
     def stop(self, sig=signal.SIGTERM, timeout=120):
@@ -361,6 +382,28 @@ class Daemon:
             return ""
 
 
+SO_RCVBUFFORCE = getattr(socket, "SO_RCVBUFFORCE", 33)
+
+
+def force_client_buffers(bytes_=16 << 20):
+    """The test's own receive sockets (LCM's, bound to port 7667) get a
+    buffer past net.core.rmem_max (the tests run as root): a stock host's
+    cap must not make the test's subscriber drop the answers it checks."""
+    for fd in os.listdir("/proc/self/fd"):
+        try:
+            s = socket.socket(fileno=os.dup(int(fd)))
+        except OSError:
+            continue
+        try:
+            if s.type == socket.SOCK_DGRAM and s.family == socket.AF_INET \
+                    and s.getsockname()[1] == 7667:
+                s.setsockopt(socket.SOL_SOCKET, SO_RCVBUFFORCE, bytes_)
+        except OSError:
+            pass
+        finally:
+            s.close()
+
+
 class Bus:
     """A subscriber on its own thread: keeps (channel, bytes) of every
     answer and status."""
@@ -373,6 +416,7 @@ class Bus:
         for regex, sink in ((answer_regex, self.answers), (status_channel, self.statuses)):
             sub = self.lc.subscribe(regex, self._sink(sink))
             sub.set_queue_capacity(1000000)
+        force_client_buffers()
         self.running = True
         self.thread = threading.Thread(target=self._loop, daemon=True)
         self.thread.start()
@@ -459,20 +503,34 @@ def compare_with_oracle(ans, ref, what):
 # Cases.
 
 
-def case_load(args):
-    """4 rigs x 30 Hz x 2000 points for 10 s.
+class Burners:
+    """A busy machine: one CPU-bound process per core, at the default nice,
+    for as long as the `with` block runs."""
 
-    Runs in both builds (plain and ASan+UBSan): the invariants below hold for
-    `overloaded` answers too, and the sanitizer build is where a race or a
-    use-after-free in the queue and the workers would show, under the only
-    test that drives them from four channels at full rate.  Under the
-    sanitizers (or on a loaded 2-core machine) many answers are
-    `overloaded`; that is a legitimate answer, and what can be asserted
-    about it is (zero points, counted in the status).
+    def __enter__(self):
+        self.procs = [subprocess.Popen([sys.executable, "-c", "while True: pass"])
+                      for _ in range(os.cpu_count() or 2)]
+        return self
 
-    Datagrams can be lost in the kernel before optrid reads them (a socket
-    buffer of a loaded machine overflows): those show as sequence gaps in
-    optrid's status and are accounted, not assumed away."""
+    def __exit__(self, *exc):
+        for p in self.procs:
+            p.kill()
+            p.wait()
+
+
+def run_load(args, extra=(), what="the default start", stagger=False):
+    """4 rigs x 30 Hz x 2000 points for 10 s with garbage mixed in (random
+    bytes and truncated messages on a channel of their own), published while
+    the machine is busy with one CPU burner per core.  optrid is started as a
+    user starts it (LCM's default URL) plus `extra`.
+
+    Every message must get exactly one answer: with points, or `overloaded`
+    (a legitimate answer when the workers cannot keep up, e.g. under the
+    sanitizers), or `malformed` for the garbage.  None may be lost: optrid
+    received every one, the kernel dropped nothing on its socket, and no
+    sequence gap was seen.  The four rigs publish at the same instant of
+    each tick, or with `stagger` a quarter of a tick apart.  Runs in both builds (plain and ASan+UBSan): the
+    sanitizer build is where a race in the queue would show."""
     rigs = [make_rig(f"r{i}", 4 + i % 2, ["barrel", "none", "strong", "rational"], 100 + i,
                      p_only=(3,) if i == 1 else ()) for i in range(4)]
     config = os.path.join(args.work, "rigs.yaml")
@@ -489,34 +547,51 @@ def case_load(args):
             sets[(i, j)] = dict(cams=cams, uv=uv, pid=pid, ref=oracle(rig, cams, uv),
                                 tail=body[8 + 8 + 8:])
     note("oracle ready")
+    junk_rng = random.Random(11)
 
     bus = Bus()
-    daemon = Daemon(args, "optrid", config, "--queue", "64")
+    daemon = Daemon(args, "optrid", config, *extra)
     pub = lcm.LCM(URL)
     bus.wait_first_status()
     n_ticks = int(rate * seconds)
-    t0 = time.monotonic()
-    late = 0
-    for k in range(n_ticks):
-        target = t0 + k / rate
-        now = time.monotonic()
-        if now < target:
-            time.sleep(target - now)
-        elif now - target > 0.1:
-            late += 1
-        for i in range(4):
-            s = sets[(i, k % pool)]
-            # seq k: fingerprint, utime, seq, then the cached rest.
-            msg = fingerprint(T.keypoint_triplets_t) + struct.pack(">qq", 1000 * k, k) + s["tail"]
-            pub.publish(f"OPTRI_TRIPLETS_r{i}", msg)
-    elapsed = time.monotonic() - t0
-    note(f"sent {4 * n_ticks} messages in {elapsed:.1f} s ({late} ticks more than 0.1 s late)")
-    sent = 4 * n_ticks
-    # Let the daemon finish, then stop it and take its last status.
-    try:
-        bus.wait(lambda b: len(b.answers) >= sent, 60, "answers to every message")
-    except TestFailure as e:
-        note(f"{e}: {bus.count()} of {sent} answers; accounting below")
+    late = junk_seq = noise = 0
+    with Burners():
+        t0 = time.monotonic()
+        t_start_us = int(time.time() * 1e6)
+        for k in range(n_ticks):
+            target = t0 + k / rate
+            now = time.monotonic()
+            if now < target:
+                time.sleep(target - now)
+            elif now - target > 0.1:
+                late += 1
+            for i in range(4):
+                if stagger and i > 0:
+                    wait = target + i / (4 * rate) - time.monotonic()
+                    if wait > 0:
+                        time.sleep(wait)
+                s = sets[(i, k % pool)]
+                # seq k: fingerprint, utime, seq, then the cached rest.
+                msg = (fingerprint(T.keypoint_triplets_t) + struct.pack(">qq", 1000 * k, k)
+                       + s["tail"])
+                pub.publish(f"OPTRI_TRIPLETS_r{i}", msg)
+            if k % 5 == 0:
+                junk_seq += 1
+                cut = encode_triplets(junk_seq, "r0", (0, 1, 2), np.arange(50),
+                                      np.zeros((50, 3, 2), np.float32))
+                pub.publish("OPTRI_TRIPLETS_junk", cut[:junk_rng.randint(40, len(cut) - 1)])
+            if k % 5 == 2:
+                noise += 1
+                pub.publish("OPTRI_TRIPLETS_junk",
+                            bytes(junk_rng.getrandbits(8) for _ in range(junk_rng.randint(0, 300))))
+        elapsed = time.monotonic() - t0
+        sent = 4 * n_ticks + junk_seq + noise
+        note(f"sent {sent} messages in {elapsed:.1f} s ({late} ticks more than 0.1 s late), "
+             f"{junk_seq + noise} of them garbage")
+        try:
+            bus.wait(lambda b: len(b.answers) >= sent, 120, "answers to every message")
+        except TestFailure as e:
+            note(f"{e}: {bus.count()} of {sent} answers; accounting below")
     rc = daemon.stop()
     final = bus.final_status()
     bus.close()
@@ -526,18 +601,29 @@ def case_load(args):
 
     answers = [(ch, decode_points(b)) for ch, b in bus.answers]
     per_channel = {f"OPTRI_TRIPLETS_r{i}": set() for i in range(4)}
+    junk_seqs, noise_answers = set(), 0
     out_seqs = set()
     ok = overloaded = 0
     worst = 0.0
     latencies = []
     for ch, a in answers:
         inch = ch.replace("POINTS", "TRIPLETS")
+        check(a["out_seq"] not in out_seqs, f"out_seq {a['out_seq']} twice")
+        out_seqs.add(a["out_seq"])
+        check(a["daemon"] == st.daemon, f"{ch}: answered by {a['daemon']!r}, not {st.daemon}")
+        if inch == "OPTRI_TRIPLETS_junk":
+            check(a["message_status"] == T.points3d_t.MESSAGE_MALFORMED and a["n"] == 0,
+                  f"garbage answered {a['message_status']} ({a['detail']})")
+            if a["seq"] == 0:
+                noise_answers += 1
+            else:
+                check(a["seq"] not in junk_seqs, f"junk seq {a['seq']} answered twice")
+                junk_seqs.add(a["seq"])
+            continue
         check(inch in per_channel, f"an answer on {ch}")
         check(a["seq"] not in per_channel[inch], f"{ch}: seq {a['seq']} answered twice")
         check(0 <= a["seq"] < n_ticks, f"{ch}: seq {a['seq']} was never sent")
         per_channel[inch].add(a["seq"])
-        check(a["out_seq"] not in out_seqs, f"out_seq {a['out_seq']} twice")
-        out_seqs.add(a["out_seq"])
         i = int(ch[-1])
         s = sets[(i, a["seq"] % pool)]
         check(a["rig"] == f"r{i}" and a["cameras"] == s["cams"], f"{ch}: header not echoed")
@@ -554,33 +640,65 @@ def case_load(args):
         latencies.append(a["latency_us"])
         ok += 1
 
-    got = len(answers)
-    total_out = st.published + st.publish_errors
-    note(f"answered {got} of {sent} at the subscriber ({ok} with points, {overloaded} "
-         f"overloaded); optrid: received {st.received}, published {st.published}, publish "
-         f"errors {st.publish_errors}, overloaded {st.overloaded}, gaps "
-         f"{dict(zip(st.channel, st.channel_gaps))}; worst 3-D difference {worst:.3g}")
+    gaps = dict(zip(st.channel, st.channel_gaps))
+    note(f"{what}: answered {len(answers)} of {sent} ({ok} with points, {overloaded} overloaded, "
+         f"{len(junk_seqs) + noise_answers} garbage malformed); optrid: received {st.received}, "
+         f"published {st.published}, kernel drops {st.kernel_drops} (buffer "
+         f"{st.receive_buffer_bytes} bytes), gaps {gaps}; worst 3-D difference {worst:.3g}")
+    drops = [(s.utime, s.kernel_drops) for s in bus.statuses_of() if s.kernel_drops > 0]
+    if drops:
+        first = min(drops)
+        note(f"kernel drops first seen in the status of utime {first[0]} "
+             f"({(first[0] - t_start_us) / 1e6:.2f} s after the first message, "
+             f"{elapsed:.2f} s of sending)")
     if latencies:
         note(f"latency of answers with points: p50 {np.percentile(latencies, 50) / 1e3:.2f} ms, "
              f"p99 {np.percentile(latencies, 99) / 1e3:.2f} ms")
-    # optrid answered everything it received, and nothing twice.
-    check(total_out == st.received, f"optrid received {st.received} but answered {total_out}")
-    check(all(0 <= q < total_out for q in out_seqs), "an out_seq beyond what optrid answered")
-    # Every message is accounted for: received by optrid or a gap it saw
-    # (or lost after the last one it received), and every answer either
-    # reached us or was lost on the way (out_seq tells how many).
-    by_ch = dict(zip(st.channel, zip(st.channel_received, st.channel_gaps)))
+    check(st.receive_buffer_bytes > 0 and st.kernel_drops >= 0,
+          f"the status has no receive socket (buffer {st.receive_buffer_bytes}, "
+          f"drops {st.kernel_drops})")
+    check(st.kernel_drops == 0, f"the kernel dropped {st.kernel_drops} datagrams on optrid's socket")
+    check(st.received == sent, f"optrid received {st.received} of {sent} messages")
+    check(st.published + st.publish_errors == sent and st.publish_errors == 0,
+          f"optrid published {st.published} answers, {st.publish_errors} failed, for {sent}")
     for ch, seqs in per_channel.items():
-        r, g = by_ch.get(ch, (0, 0))
-        check(r + g <= n_ticks, f"{ch}: {r} received + {g} gaps > {n_ticks} sent")
-        check(len(seqs) <= r, f"{ch}: {len(seqs)} answers but optrid received {r}")
-    check(st.overloaded >= overloaded, "fewer overloaded in the status than seen")
+        check(len(seqs) == n_ticks, f"{ch}: {len(seqs)} of {n_ticks} answered")
+        check(gaps.get(ch) == 0, f"{ch}: {gaps.get(ch)} sequence gaps")
+    check(len(junk_seqs) == junk_seq and noise_answers == noise,
+          f"garbage: {len(junk_seqs)} of {junk_seq} truncated and {noise_answers} of {noise} "
+          f"noise messages answered")
+    check(st.overloaded == overloaded, f"{st.overloaded} overloaded in the status, {overloaded} seen")
     check(st.points_ok + st.points_flagged + st.points_failed == st.points,
           "point counts do not add up")
-    # The test must have tested something: losses above half would mean
-    # a broken bus, not load.
-    check(got >= sent // 2, f"only {got} of {sent} answers reached the subscriber")
     check(ok >= 1, "no answer with points")
+    return daemon
+
+
+def case_load(args):
+    """The default start under load answers every message (run_load)."""
+    d = run_load(args)
+    log = d.log()
+    check("receive buffer: asked 8 MiB" in log and "recv_buf_size added" in log,
+          f"optrid did not say what socket buffer it asked for:\n{log}")
+
+
+def case_load_stock_buffer(args):
+    """The same load where the kernel caps the socket buffer as a stock
+    Debian does (net.core.rmem_max = 212992): the test cannot change the
+    host's cap, so optrid is given recv_buf_size=212992, which is exactly
+    what a stock kernel grants optrid's own request (SO_RCVBUF 425984: six
+    64 KB datagrams, and optrid's own answers arrive on the same socket as
+    the rigs' messages).  A tick's four messages at the same instant, with
+    answers, can overflow such a buffer before any reader runs, which is why
+    optrid asks for more (case_load) and forces it past the cap where it may; here
+    the rigs publish a quarter of a tick apart, and the socket must be read
+    faster than it fills, with both cores busy: LCM's reader runs SCHED_FIFO."""
+    url = DEFAULT_URL + "&recv_buf_size=212992"
+    d = run_load(args, ("--lcm-url", url), what="a stock-sized socket buffer", stagger=True)
+    check("LCM's reader (thread" in d.log() and "at SCHED_FIFO priority" in d.log(),
+          f"optrid's log does not say that LCM's reader runs SCHED_FIFO:\n{d.log()}")
+    check("granted 208 KiB" in d.log() or "granted 212992 bytes" in d.log(),
+          f"optrid did not report the buffer the kernel granted:\n{d.log()}")
 
 
 def case_malformed(args):
@@ -738,27 +856,39 @@ def case_calibration(args):
     pub.publish("OPTRI_CALIBRATION", rig_message(other, 5))
     publish_windowed(pub, bus, [("OPTRI_TRIPLETS_added",
                                  encode_triplets(71, "added", (2, 0, 1), pid, uv_other))])
+    # The version rules: a repeat of version 2 is taken (nothing changes);
+    # version 2 with the old geometry, and version 1, are refused by name;
+    # the answers stay those of version 2's geometry.
+    for k, update in enumerate((rig_message(moved, 2), rig_message(rig, 2), rig_message(moved, 1))):
+        pub.publish("OPTRI_CALIBRATION", update)
+        publish_windowed(pub, bus, [(ch, encode_triplets(72 + k, "live", cams, pid, uv_new))])
     rc = daemon.stop()
     st = bus.final_status()[0]
     bus.close()
     check(rc == 0, f"optrid exited {rc}:\n{daemon.log()}")
     got = [decode_points(b) for _, b in bus.answers]
-    check(sorted(a["seq"] for a in got) == list(range(1, 72)), "not every seq answered once")
+    check(sorted(a["seq"] for a in got) == list(range(1, 75)), "not every seq answered once")
     for a in got:
-        want = 1 if a["seq"] <= 30 else (2 if a["seq"] <= 70 else 5)
+        want = 1 if a["seq"] <= 30 else (2 if a["seq"] <= 70 or a["seq"] >= 72 else 5)
         check(a["message_status"] == 0, f"seq {a['seq']}: {a['detail']}")
         check(a["version"] == want, f"seq {a['seq']}: version {a['version']}, expected {want}")
         # The keypoints are exact for one calibration only: the scene comes
         # back only if that one was used.
         d = np.linalg.norm(a["xyz"] - X, axis=1).max()
         check(d <= 1e-5, f"seq {a['seq']}: points {d:.3g} from the scene")
-    check(st.calibration_updates == 2 and st.calibration_rejected == 1,
+    check(st.calibration_updates == 3 and st.calibration_rejected == 3,
           f"updates {st.calibration_updates}, rejected {st.calibration_rejected}")
-    check('camera "live_c2" (cameras[2])' in st.calibration_error
-          and 'key "R"' in st.calibration_error, f"calibration_error: {st.calibration_error}")
+    log = daemon.log()
+    check('camera "live_c2" (cameras[2])' in log and 'key "R"' in log,
+          f"the bad rotation was not refused by name:\n{log}")
+    check('rig "live": version 2 is in use with other cameras' in log,
+          f"version 2 with other cameras was not refused by name:\n{log}")
+    check('rig "live": version 1 is older than the version in use, 2' in st.calibration_error,
+          f"calibration_error: {st.calibration_error}")
     check(dict(zip(st.rig, st.calibration_version)) == {"live": 2, "added": 5},
           f"versions {dict(zip(st.rig, st.calibration_version))}")
-    note(f"71 answers, versions 1 -> 2 at seq 31, refused: {st.calibration_error}")
+    note(f"74 answers, versions 1 -> 2 at seq 31; a repeat taken; refused: a bad rotation, "
+         f"version 2 with other cameras, {st.calibration_error}")
 
 
 def case_two_daemons(args):
@@ -862,6 +992,16 @@ def read_log(path):
     return out
 
 
+def run_offline(args, config, log, out, **kw):
+    """optrid offline: the log `log` in, a fresh log `out` out; its run
+    (stdout and stderr together, as text)."""
+    if os.path.exists(out):
+        os.remove(out)
+    return subprocess.run([args.optrid, "--config", config, "--lcm-url", f"file://{log}?mode=r",
+                           "--output-url", f"file://{out}?mode=w"], stdout=subprocess.PIPE,
+                          stderr=subprocess.STDOUT, text=True, timeout=120, **kw)
+
+
 def case_logs(args):
     """lcm-logger records a session; lcm-logplayer replayed into a live
     optrid, and optrid's file:// offline mode, give the same points (and
@@ -945,11 +1085,7 @@ def case_logs(args):
     # An empty log is an input with nothing to answer: exit 0, a last status.
     empty, empty_out = os.path.join(args.work, "empty.log"), os.path.join(args.work, "empty_out.log")
     write(empty, "")
-    if os.path.exists(empty_out):
-        os.remove(empty_out)
-    p = subprocess.run([args.optrid, "--config", config, "--lcm-url", f"file://{empty}?mode=r",
-                        "--output-url", f"file://{empty_out}?mode=w"], stdout=subprocess.PIPE,
-                       stderr=subprocess.STDOUT, text=True, timeout=120)
+    p = run_offline(args, config, empty, empty_out)
     check(p.returncode == 0, f"empty log: exit {p.returncode}: {p.stdout}")
     ev = read_log(empty_out)
     check(len(ev) == 1 and ev[0][0] == "OPTRI_STATUS"
@@ -1034,7 +1170,29 @@ def case_startup(args):
           "--output-url", "file:///tmp/x.log?mode=w"], 2, ["/nonexistent/in.log"]),
         ([args.optrid, "--config", good, "--lcm-url", "file:///nonexistent/in.log?mode=r"], 2,
          ["give --output-url"]),
+        ([args.optrid, "--config", good, "--lcm-url", URL, "--output", "OPTRI_CALIBRATION"], 2,
+         ["--output OPTRI_CALIBRATION is the calibration channel"]),
+        ([args.optrid, "--config", good, "--lcm-url", URL, "--output", "OPTRI_STATUS"], 2,
+         ["--output OPTRI_STATUS is the status channel"]),
+        ([args.optrid, "--config", good, "--lcm-url", URL, "--status-channel", "OPTRI_CALIBRATION"],
+         2, ["--calibration-channel and --status-channel are both OPTRI_CALIBRATION"]),
     ]
+    for name, text, fragments in (
+            ("empty.yaml", "", ["is empty"]),
+            ("blank.yaml", "\n   \n", ["only white space"]),
+            ("garbage.yaml", "\x00\x13garbage", ["not a text file", "offset 0"]),
+            ("wide.yaml", rig_yaml([rig]).replace("width: 1000", "width: 1000000000000", 1),
+             ["the integer 1000000000000 is outside"]),
+            ("v63.yaml", rig_yaml([rig]).replace("version: 1", "version: 9223372036854775808", 1),
+             ["the integer 9223372036854775808 is outside"]),
+            ("v23.yaml", rig_yaml([rig]).replace("version: 1", "version: 1e23", 1),
+             ['key "version"']),
+            ("vneg.yaml", rig_yaml([rig]).replace("version: 1", "version: -1", 1),
+             ["version -1 is negative"])):
+        path = os.path.join(args.work, name)
+        write(path, text)
+        check(text == "" or text != rig_yaml([rig]), f"{name}: the replacement did not apply")
+        cases.append(([args.optrid, "--config", path, "--lcm-url", URL], 2, [path] + fragments))
     for cmd, want_rc, fragments in cases:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                            timeout=60, preexec_fn=hostile_signals)
@@ -1060,15 +1218,329 @@ def case_startup(args):
     note(f"{len(cases)} refusals with exit 2 and nothing published; --help and --check fine")
 
 
+def one_rig(args, name, lenses, seed, n_points):
+    """A three-camera rig in rig.yaml, keypoints of n_points scene points
+    in cameras (0, 1, 2) with 0.3 px of noise, and the oracle's answer."""
+    rig = make_rig(name, 3, lenses, seed)
+    config = os.path.join(args.work, "rig.yaml")
+    write(config, rig_yaml([rig]))
+    uv = keypoints(rig, (0, 1, 2), scene(n_points, seed + 1), 0.3, seed + 2)
+    return rig, config, uv, oracle(rig, (0, 1, 2), uv)
+
+
+def final_of(bus, ids):
+    """The one last status (exiting = 1) of the daemons with these ids."""
+    bus.wait(lambda b: any(T.daemon_status_t.decode(d).exiting
+                           and T.daemon_status_t.decode(d).daemon in ids for _, d in b.statuses),
+             60, "the last status (exiting = 1)")
+    finals = [s for s in bus.statuses_of() if s.exiting and s.daemon in ids]
+    check(len(finals) == 1, f"{len(finals)} last statuses")
+    return finals[0]
+
+
+def case_bursts(args):
+    """Bursts lose nothing: 1,500 small messages published as fast as one
+    process can (a few tens of ms), then SIGTERM at once; and 1,300 at once
+    with the default --queue and no signal (more than LCM's own default
+    queue of 1,000 held).  Each message gets exactly one answer, with
+    points (equal to the oracle's) or MESSAGE_OVERLOADED; optrid received
+    every one, the kernel dropped none, and no sequence gap is seen."""
+    rig, config, uv, ref = one_rig(args, "k", ["none", "barrel", "none"], 90, 8)
+    msgs = [encode_triplets(q, "k", (0, 1, 2), np.arange(8), uv) for q in range(1, 1501)]
+    for label, n, signalled in (("burst then SIGTERM", 1500, True),
+                                ("burst, no signal", 1300, False)):
+        bus = Bus()
+        d = Daemon(args, "optrid_" + label.split(",")[0].replace(" ", "_"), config)
+        pub = lcm.LCM(URL)
+        bus.wait_first_status()
+        ids = {s.daemon for s in bus.statuses_of()}
+        t = time.monotonic()
+        for m in msgs[:n]:
+            pub.publish("OPTRI_TRIPLETS_k", m)
+        took = time.monotonic() - t
+        if not signalled:
+            bus.wait(lambda b: len(b.answers) >= n, 120, f"{n} answers")
+        before = bus.count()
+        rc = d.stop()
+        st = final_of(bus, ids)
+        time.sleep(0.3)  # a duplicate, if there were one, would arrive now
+        bus.close()
+        check(rc == 0, f"{label}: optrid exited {rc}:\n{d.log()}")
+        got = [decode_points(b) for _, b in bus.answers]
+        seqs = sorted(a["seq"] for a in got)
+        check(seqs == list(range(1, n + 1)),
+              f"{label}: {len(set(seqs))} distinct of {n} messages answered, {len(seqs)} answers")
+        overloaded = 0
+        for a in got:
+            if a["message_status"] == T.points3d_t.MESSAGE_OVERLOADED:
+                overloaded += 1
+                continue
+            check(a["message_status"] == 0, f"{label} seq {a['seq']}: {a['detail']}")
+            compare_with_oracle(a, ref, f"{label} seq {a['seq']}")
+        check(st.received == n and st.published == n,
+              f"{label}: received {st.received}, published {st.published} of {n}")
+        check(st.kernel_drops == 0, f"{label}: the kernel dropped {st.kernel_drops}")
+        gaps = dict(zip(st.channel, st.channel_gaps))
+        check(gaps.get("OPTRI_TRIPLETS_k") == 0, f"{label}: gaps {gaps}")
+        note(f"{label}: {n} messages published in {took * 1e3:.0f} ms; all answered "
+             f"({overloaded} overloaded), {n - before if signalled else 0} after the signal")
+
+
+def case_kernel_drops(args):
+    """What the kernel drops is counted, including the datagrams after a
+    publisher's last message, which no sequence gap can show: optrid is
+    stopped (SIGSTOP) with a small socket buffer of its own choosing while
+    600 messages arrive, then continued.  Every message is either answered
+    or counted in kernel_drops, exactly."""
+    rig, config, uv, ref = one_rig(args, "d", ["none"], 95, 40)
+    bus = Bus()
+    d = Daemon(args, "optrid", config, "--lcm-url", DEFAULT_URL + "&recv_buf_size=65536")
+    pub = lcm.LCM(URL)
+    bus.wait_first_status()
+    ids = {s.daemon for s in bus.statuses_of()}
+    n = 600
+    d.proc.send_signal(signal.SIGSTOP)
+    time.sleep(0.2)
+    for q in range(1, n + 1):
+        pub.publish("OPTRI_TRIPLETS_d", encode_triplets(q, "d", (0, 1, 2), np.arange(40), uv))
+    time.sleep(0.2)
+    d.proc.send_signal(signal.SIGCONT)
+    time.sleep(1.0)
+    rc = d.stop()
+    st = final_of(bus, ids)
+    bus.close()
+    check(rc == 0, f"optrid exited {rc}:\n{d.log()}")
+    got = [decode_points(b) for _, b in bus.answers]
+    for a in got:
+        check(a["message_status"] == 0, f"seq {a['seq']}: {a['detail']}")
+        compare_with_oracle(a, ref, f"seq {a['seq']}")
+    seqs = sorted(a["seq"] for a in got)
+    check(len(seqs) == len(set(seqs)), "a message answered twice")
+    check(st.received == len(got), f"received {st.received}, {len(got)} answers")
+    check(0 < st.kernel_drops and st.received + st.kernel_drops == n,
+          f"received {st.received} + kernel drops {st.kernel_drops} != {n} sent")
+    gaps = dict(zip(st.channel, st.channel_gaps)).get("OPTRI_TRIPLETS_d")
+    after_last = n - max(seqs)
+    check(gaps == n - len(seqs) - after_last and gaps >= 0,
+          f"gaps {gaps}, expected {n - len(seqs) - after_last}")
+    check(f"the kernel dropped {st.kernel_drops} datagrams" in d.log(),
+          f"the exit summary does not give the drops:\n{d.log()}")
+    note(f"{n} sent while stopped: {st.received} answered, {st.kernel_drops} dropped by the "
+         f"kernel ({gaps} of them seen as gaps, {after_last} after the last one answered)")
+
+
+def write_event_log(path, events):
+    if os.path.exists(path):
+        os.remove(path)
+    log = lcm.EventLog(path, "w", overwrite=True)
+    for utime, channel, data in events:
+        log.write_event(utime, channel, data)
+    log.close()
+
+
+def sha(path):
+    import hashlib
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def case_log_safety(args):
+    """An offline run never writes over what it reads: an --output-url that
+    is the input log spelled differently (relative path, symlink, hard
+    link) or the --config file is refused with exit 2, as is an output log
+    without mode=w|a; the files are unchanged."""
+    rig = make_rig("w", 3, ["none"], 98)
+    config = os.path.join(args.work, "rig.yaml")
+    write(config, rig_yaml([rig]))
+    uv = keypoints(rig, (0, 1, 2), scene(30, 99), 0.3, 100)
+    log = os.path.join(args.work, "in.log")
+    write_event_log(log, [(1000 * q, "OPTRI_TRIPLETS_w",
+                           encode_triplets(q, "w", (0, 1, 2), np.arange(30), uv))
+                          for q in range(1, 21)])
+    link, hard = os.path.join(args.work, "link.log"), os.path.join(args.work, "hard.log")
+    for p in (link, hard):
+        if os.path.lexists(p):
+            os.remove(p)
+    os.symlink("in.log", link)
+    os.link(log, hard)
+    before, before_cfg = sha(log), sha(config)
+    outs = [("file://in.log?mode=w", "same file as the input log"),
+            (f"file://{link}?mode=w", "same file as the input log"),
+            (f"file://{hard}?mode=a", "same file as the input log"),
+            (f"file://./{os.path.basename(config)}?mode=w", "same file as the --config file"),
+            (f"file://{os.path.join(args.work, 'new.log')}", "written with mode=w or mode=a")]
+    for out, want in outs:
+        p = subprocess.run([args.optrid, "--config", config, "--lcm-url", f"file://{log}?mode=r",
+                            "--output-url", out], cwd=args.work, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, timeout=60)
+        check(p.returncode == 2, f"--output-url {out}: exit {p.returncode}:\n{p.stdout}")
+        check(want in p.stdout, f"--output-url {out}: the message lacks {want!r}:\n{p.stdout}")
+        check(sha(log) == before and sha(config) == before_cfg, f"--output-url {out} changed a file")
+    check(not os.path.exists(os.path.join(args.work, "new.log")), "new.log was created")
+    check(len(read_log(log)) == 20, "the input log lost events")
+    note(f"{len(outs)} outputs refused with exit 2; the input log and the config unchanged")
+
+
+def case_damaged_logs(args):
+    """A log cut mid-event, one with a bad sync word in the middle, and one
+    with a huge length field: optrid answers every event it can read (each
+    equal to the oracle), says where the damage is (byte offset, events
+    before it, where it resumed), puts it in the last status, and exits 3."""
+    rig, config, uv, ref = one_rig(args, "v", ["barrel", "none"], 101, 30)
+    good = os.path.join(args.work, "good.log")
+    write_event_log(good, [(1000 * q, "OPTRI_TRIPLETS_v",
+                            encode_triplets(q, "v", (0, 1, 2), np.arange(30), uv))
+                           for q in range(1, 201)])
+    raw = open(good, "rb").read()
+    starts = [i for i in range(len(raw) - 3) if raw[i:i + 4] == b"\xed\xa1\xda\x01"]
+    check(len(starts) == 200, f"{len(starts)} sync words in a 200-event log")
+    ev_len = starts[1] - starts[0]
+    bad_sync = bytearray(raw)
+    bad_sync[starts[99]:starts[99] + 4] = b"\x00\x00\x00\x00"
+    huge = bytearray(raw)
+    # Header: sync (4), event number (8), utime (8), channel length (4),
+    # data length (4): the data length of event 133 becomes 2^31 - 1.
+    huge[starts[133] + 24:starts[133] + 28] = struct.pack(">i", 2 ** 31 - 1)
+    damaged = {
+        "cut mid-event": (raw[:starts[150] + ev_len // 2], set(range(1, 151)), starts[150]),
+        "bad sync word": (bytes(bad_sync), set(range(1, 201)) - {100}, starts[99]),
+        "huge length": (bytes(huge), set(range(1, 201)) - {134}, starts[133]),
+    }
+    for label, (data, want, offset) in damaged.items():
+        path = os.path.join(args.work, label.replace(" ", "_") + ".log")
+        out = path + ".out"
+        with open(path, "wb") as f:
+            f.write(data)
+        p = run_offline(args, config, path, out)
+        check(p.returncode == 3, f"{label}: exit {p.returncode}, expected 3:\n{p.stdout}")
+        check(f"damaged at byte {offset} " in p.stdout,
+              f"{label}: the message does not name byte {offset}:\n{p.stdout}")
+        events = read_log(out)
+        answers = [decode_points(b) for ch, b in events if ch != "OPTRI_STATUS"]
+        statuses = [T.daemon_status_t.decode(b) for ch, b in events if ch == "OPTRI_STATUS"]
+        seqs = sorted(a["seq"] for a in answers)
+        check(set(seqs) == want and len(seqs) == len(want),
+              f"{label}: answered {len(seqs)} events, expected {len(want)}; missing "
+              f"{sorted(want - set(seqs))[:5]}, extra {sorted(set(seqs) - want)[:5]}")
+        for a in answers:
+            compare_with_oracle(a, ref, f"{label} seq {a['seq']}")
+        check(statuses and statuses[-1].exiting and str(offset) in statuses[-1].input_error,
+              f"{label}: the last status's input_error is "
+              f"{statuses[-1].input_error if statuses else None!r}")
+        note(f"{label}: exit 3, {len(seqs)} answered; {p.stdout.strip().splitlines()[-1][:160]}")
+
+
+def case_overlapping_daemons(args):
+    """Two daemons whose --input regexes overlap both answer the shared
+    channel; each notices the other from its statuses, warns on stderr
+    naming both daemons and the channel, and lists the overlap in its
+    status; every answer names the daemon that sent it.  When one exits,
+    the other's overlap clears."""
+    rig, config, uv, ref = one_rig(args, "o", ["none"], 104, 20)
+    bus = Bus()
+    a = Daemon(args, "optrid_a", config, "--input", "OPTRI_TRIPLETS_o.*")
+    b = Daemon(args, "optrid_b", config, "--input", "OPTRI_TRIPLETS_(o1|o2)")
+    pub = lcm.LCM(URL)
+    bus.wait_first_status(n_daemons=2)
+    for q in range(1, 21):
+        for ch in ("OPTRI_TRIPLETS_o1", "OPTRI_TRIPLETS_o3"):
+            pub.publish(ch, encode_triplets(q, "o", (0, 1, 2), np.arange(20), uv))
+        time.sleep(0.02)
+    bus.wait(lambda x: len(x.answers) >= 60, 60, "60 answers")
+    ids = {}
+    for s in bus.statuses_of():
+        ids[s.input_regex] = s.daemon
+    ida, idb = ids["OPTRI_TRIPLETS_o.*"], ids["OPTRI_TRIPLETS_(o1|o2)"]
+    # Both see each other once each has published a status after the traffic.
+    def decoded(x):  # under the bus's lock, as wait() calls it
+        return [T.daemon_status_t.decode(d) for _, d in x.statuses]
+    bus.wait(lambda x: all(any(s.daemon == i and s.num_overlaps >= 1
+                               for s in decoded(x)) for i in (ida, idb)), 30,
+             "both daemons to flag the overlap")
+    sa = [s for s in bus.statuses_of(ida) if s.num_overlaps][-1]
+    sb = [s for s in bus.statuses_of(idb) if s.num_overlaps][-1]
+    check(list(zip(sa.overlap_daemon, sa.overlap_channel)) == [(idb, "OPTRI_TRIPLETS_o1")],
+          f"A's overlaps {list(zip(sa.overlap_daemon, sa.overlap_channel))}")
+    check(list(zip(sb.overlap_daemon, sb.overlap_channel)) == [(ida, "OPTRI_TRIPLETS_o1")],
+          f"B's overlaps {list(zip(sb.overlap_daemon, sb.overlap_channel))}")
+    by = {}
+    for ch, raw in bus.answers:
+        ans = decode_points(raw)
+        by.setdefault((ch, ans["seq"]), []).append(ans["daemon"])
+        compare_with_oracle(ans, ref, f"{ch} seq {ans['seq']}")
+    for q in range(1, 21):
+        check(sorted(by.get(("OPTRI_POINTS_o1", q), [])) == sorted([ida, idb]),
+              f"o1 seq {q} answered by {by.get(('OPTRI_POINTS_o1', q))}")
+        check(by.get(("OPTRI_POINTS_o3", q)) == [ida], f"o3 seq {q} answered by "
+              f"{by.get(('OPTRI_POINTS_o3', q))}")
+    rcb = b.stop()
+    t = time.monotonic()
+    left = time.time() * 1e6
+    bus.wait(lambda x: any(s.daemon == ida and s.num_overlaps == 0 and s.utime > left
+                           for s in decoded(x)), 30, "A's overlap to clear")
+    rca = a.stop()
+    bus.close()
+    check(rca == 0 and rcb == 0, f"exit codes {rca}, {rcb}")
+    for log, me, other in ((a.log(), ida, idb), (b.log(), idb, ida)):
+        check(f"warning" in log and other in log and "OPTRI_TRIPLETS_o1" in log,
+              f"{me}'s log does not warn about {other} on OPTRI_TRIPLETS_o1:\n{log}")
+    note(f"{ida} and {idb} both answered OPTRI_TRIPLETS_o1 and said so; A's overlap cleared "
+         f"{time.monotonic() - t:.1f} s after B left")
+
+
+def case_many_channels(args):
+    """More channels than the status lists (1,024): the rest are lumped into
+    "(other channels)", which has no gap count (-1) however their seqs
+    differ, while a named channel's real gap is counted."""
+    rig = make_rig("m", 3, ["none"], 107)
+    config = os.path.join(args.work, "rig.yaml")
+    write(config, rig_yaml([rig]))
+    uv = keypoints(rig, (0, 1, 2), scene(2, 108), 0.0, 0)
+    bus = Bus()
+    d = Daemon(args, "optrid", config)
+    pub = lcm.LCM(URL)
+    bus.wait_first_status()
+    ids = {s.daemon for s in bus.statuses_of()}
+    msgs = [("OPTRI_TRIPLETS_gap", encode_triplets(q, "m", (0, 1, 2), np.arange(2), uv))
+            for q in (1, 2, 5)]
+    for c in range(1100):
+        seq = 1000000 * c + 7
+        msgs.append((f"OPTRI_TRIPLETS_c{c}", encode_triplets(seq, "m", (0, 1, 2), np.arange(2), uv)))
+        msgs.append((f"OPTRI_TRIPLETS_c{c}", encode_triplets(seq + 1, "m", (0, 1, 2),
+                                                             np.arange(2), uv)))
+    publish_windowed(pub, bus, msgs, window=64)
+    rc = d.stop()
+    st = final_of(bus, ids)
+    bus.close()
+    check(rc == 0, f"optrid exited {rc}")
+    check(len(bus.answers) == len(msgs), f"{len(bus.answers)} answers to {len(msgs)}")
+    gaps = dict(zip(st.channel, st.channel_gaps))
+    check(gaps.get("OPTRI_TRIPLETS_gap") == 2, f"the named channel's gaps: {gaps.get('OPTRI_TRIPLETS_gap')}")
+    check("(other channels)" in gaps and gaps["(other channels)"] == -1,
+          f"(other channels) gaps: {gaps.get('(other channels)')}")
+    named = [g for ch, g in gaps.items() if ch != "(other channels)"]
+    check(all(g == 0 for ch, g in gaps.items() if ch.startswith("OPTRI_TRIPLETS_c")),
+          "a lumped-free channel counts gaps")
+    note(f"{len(st.channel)} status entries ({len(named)} named); (other channels) gaps -1, "
+         f"the named gap counted 2")
+
+
 CASES = {
     "startup": case_startup,
     "replay": case_replay,
     "load": case_load,
+    "load_stock_buffer": case_load_stock_buffer,
     "malformed": case_malformed,
     "calibration": case_calibration,
     "two_daemons": case_two_daemons,
     "signals": case_signals,
     "logs": case_logs,
+    "bursts": case_bursts,
+    "kernel_drops": case_kernel_drops,
+    "log_safety": case_log_safety,
+    "damaged_logs": case_damaged_logs,
+    "overlapping_daemons": case_overlapping_daemons,
+    "many_channels": case_many_channels,
 }
 
 

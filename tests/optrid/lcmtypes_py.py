@@ -17,7 +17,8 @@ import importlib
 import os
 import types
 
-TYPES = ("camera_t", "keypoint_triplets_t", "points3d_t", "rig_calibration_t", "daemon_status_t")
+TYPES = ("camera_t", "keypoint_triplets_t", "points3d_t", "rig_calibration_t", "daemon_status_t",
+         "keypoint_tracks_t", "track_points_t")
 
 
 def load(python_dir):

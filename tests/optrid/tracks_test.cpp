@@ -397,6 +397,14 @@ START_TEST(broken_tracks_messages_get_their_status_zero_points_and_a_reason)
                      points3d_t::MESSAGE_BAD_CAMERA, true, 4});
     cases.push_back({"repeated camera", encode(make_tracks("six", {3, 1, 2, 3}, uv, m, false, 36)),
                      points3d_t::MESSAGE_BAD_CAMERA, true, 4});
+    /* covariance is a flag: anything but 0 and 1 is a broken message, not
+     * a yes (the header is decoded, so the fields before it are echoed). */
+    for (int8_t flag : {(int8_t)7, (int8_t)-1}) {
+        auto bad = make_tracks("six", c, uv, m, false, 35);
+        bad.covariance = flag;
+        cases.push_back({flag == 7 ? "covariance 7" : "covariance -1", encode(bad),
+                         points3d_t::MESSAGE_MALFORMED, true, -1});
+    }
     {
         /* One camera, and seventeen: the fields before the cameras are
          * echoed, the cameras are not. */
@@ -433,6 +441,10 @@ START_TEST(broken_tracks_messages_get_their_status_zero_points_and_a_reason)
                           "%s: header fields not zero", cs.what);
         }
         ck_assert_int_eq(o.message_status, cs.status);
+        if (std::strncmp(cs.what, "covariance", 10) == 0)
+            ck_assert_msg(a.detail.find("covariance is " + std::string(cs.what + 11) +
+                                        " (0 or 1)") != std::string::npos,
+                          "%s: detail %s", cs.what, a.detail.c_str());
     }
 }
 END_TEST
