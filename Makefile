@@ -8,7 +8,8 @@
 #   make test       build, ctest, pytest (once bindings/python exists), optrid's
 #                   fuzz target (make fuzz), then the whole ctest suite again
 #                   under ASan+UBSan in build-san/
-#   make bench      build and run the benchmarks (optri_bench, optrid_bench, then
+#   make bench      build and run the benchmarks (optri_bench, optrid_bench, optrid's
+#                   10-minute soak (tests/optrid/e2e.py soak), then
 #                   gtsam_bench.py: optri against GTSAM, which it installs in the venv)
 #   make format     clang-format the C/C++ sources (if clang-format is installed)
 #   make clean      remove the build directories
@@ -24,6 +25,8 @@
 #   BENCH_ARGS  arguments of optri_bench, e.g. BENCH_ARGS=--quick;
 #               OPTRID_BENCH_ARGS those of optrid_bench (e.g. --quick),
 #               GTSAM_BENCH_ARGS those of tests/bench/gtsam_bench.py (--points N)
+#   SOAK_SECONDS how long optrid's soak runs in `make bench` (default: 600; needs root,
+#               as it runs in its own network namespace)
 #   NO_DEPS=1   skip the package check (for machines that are not Debian)
 
 HOUSE_DIR  ?= tests/data/oxford-house
@@ -39,6 +42,7 @@ CTEST      ?= ctest
 CMAKE_ARGS ?=
 BENCH_ARGS ?=
 OPTRID_BENCH_ARGS ?=
+SOAK_SECONDS ?= 600
 
 VENV := $(BUILD_DIR)/venv
 HOUSE_ABS := $(abspath $(HOUSE_DIR))
@@ -139,6 +143,9 @@ bench: build $(VENV)/.bench-installed
 	    exit 1; \
 	fi
 	sh tests/bench/optrid_bench.sh $(BUILD_DIR) $(OPTRID_BENCH_ARGS)
+	$(VENV)/bin/python tests/optrid/e2e.py soak --seconds $(SOAK_SECONDS) \
+	    --optrid $(BUILD_DIR)/service/optrid --types $(BUILD_DIR)/lcmtypes/python \
+	    --work $(BUILD_DIR)/tests/optrid/work/soak
 	$(VENV)/bin/python tests/bench/gtsam_bench.py $(GTSAM_BENCH_ARGS)
 
 # GTSAM for the N-view comparison, in the test venv, only for `make bench`.

@@ -1525,6 +1525,130 @@ def case_many_channels(args):
          f"the named gap counted 2")
 
 
+def rss_kb(pid):
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return -1
+
+
+def case_soak(args):
+    """The soak of `make bench` (not a ctest case): --seconds (600) of 4 rigs
+    x 30 Hz x 2000 points with garbage, a live calibration every 30 s, one
+    SIGTERM and restart of the daemon half-way, and a second daemon that
+    serves one rig's channel too from 60 % to 80 % of the run.  Prints what
+    was sent, answered, lost as optrid counts it (sequence gaps and kernel
+    drops), duplicates, RSS at the start and the end, and the p99 latency;
+    fails when a message sent while a daemon ran is unanswered or answered
+    twice by one daemon."""
+    rigs = [make_rig(f"r{i}", 4 + i % 2, ["barrel", "none", "strong", "rational"], 100 + i)
+            for i in range(4)]
+    config = os.path.join(args.work, "rigs.yaml")
+    write(config, rig_yaml(rigs))
+    n_points, rate, seconds, pool = 2000, 30.0, args.seconds, 2
+    tails = {}
+    for i, rig in enumerate(rigs):
+        for j in range(pool):
+            uv = keypoints(rig, (0, 1, 2), scene(n_points, 1000 * i + j), 0.5, 7 * i + j)
+            body = encode_triplets(0, rig["name"], (0, 1, 2), np.arange(n_points), uv)
+            tails[(i, j)] = body[8 + 8 + 8:]
+    junk_rng = random.Random(5)
+    bus = Bus()
+    pub = lcm.LCM(URL)
+    a = Daemon(args, "optrid_a", config)
+    bus.wait_first_status()
+    runs = [dict(d=a, pid=a.proc.pid, rss0=rss_kb(a.proc.pid))]
+    b = None
+    sent = {}           # (channel, seq) -> send time
+    down = set()        # (channel, seq) sent while no daemon served it
+    versions = 1
+    n_ticks = int(rate * seconds)
+    t0 = time.monotonic()
+    restart_at, b_on, b_off = n_ticks // 2, int(n_ticks * 0.6), int(n_ticks * 0.8)
+    restarting = False
+    junk = 0
+    for k in range(n_ticks):
+        target = t0 + k / rate
+        now = time.monotonic()
+        if now < target:
+            time.sleep(target - now)
+        if k == restart_at:
+            restarting = True
+            rc = a.stop()
+            runs[-1]["rc"], runs[-1]["rss1"] = rc, runs[-1].get("rss_last", -1)
+            a = Daemon(args, "optrid_a2", config)
+            runs.append(dict(d=a, pid=a.proc.pid, rss0=-1))
+        if restarting and any(s.daemon.endswith(f":{a.proc.pid}") for s in bus.statuses_of()[-8:]):
+            restarting = False
+            runs[-1]["rss0"] = rss_kb(a.proc.pid)
+        if k == b_on:
+            b = Daemon(args, "optrid_b", config, "--input", "OPTRI_TRIPLETS_r3")
+        if k == b_off and b is not None:
+            b_rc = b.stop()
+        if k % int(rate * 30) == int(rate * 15):
+            versions += 1
+            pub.publish("OPTRI_CALIBRATION", rig_message(dict(rigs[0], version=versions), versions))
+        for i in range(4):
+            ch = f"OPTRI_TRIPLETS_r{i}"
+            pub.publish(ch, fingerprint(T.keypoint_triplets_t) + struct.pack(">qq", 1000 * k, k)
+                        + tails[(i, k % pool)])
+            sent[(ch, k)] = time.monotonic()
+            if restarting:
+                down.add((ch, k))
+        if k % 10 == 3:
+            junk += 1
+            pub.publish("OPTRI_TRIPLETS_junk",
+                        bytes(junk_rng.getrandbits(8) for _ in range(junk_rng.randint(0, 200))))
+        if k % int(rate * 10) == 0:
+            runs[-1]["rss_last"] = rss_kb(a.proc.pid)
+            note(f"{k / rate:5.0f} s: sent {len(sent)}, answered {bus.count()}, "
+                 f"optrid RSS {runs[-1]['rss_last'] / 1024:.1f} MB")
+    time.sleep(2.0)
+    runs[-1]["rss1"] = rss_kb(a.proc.pid)
+    runs[-1]["rc"] = a.stop()
+    bus.wait(lambda x: sum(T.daemon_status_t.decode(d).exiting for _, d in x.statuses) >= 3, 60,
+             "the last statuses")
+    bus.close()
+    finals = {s.daemon: s for s in bus.statuses_of() if s.exiting}
+    answers, dup, lat = {}, 0, []
+    by_daemon = {}
+    for ch, raw in bus.answers:
+        ans = decode_points(raw)
+        if ch == "OPTRI_POINTS_junk":
+            continue
+        key = (ch.replace("POINTS", "TRIPLETS"), ans["seq"])
+        seen = answers.setdefault(key, [])
+        if ans["daemon"] in seen:
+            dup += 1
+        seen.append(ans["daemon"])
+        by_daemon[ans["daemon"]] = by_daemon.get(ans["daemon"], 0) + 1
+        if ans["message_status"] == 0:
+            lat.append(ans["latency_us"])
+    unanswered = [k for k in sent if k not in answers and k not in down]
+    lost = sum(sum(g for g in s.channel_gaps if g > 0) + max(s.kernel_drops, 0)
+               for s in finals.values())
+    overlaps = any(s.num_overlaps for s in bus.statuses_of())
+    answered = sum(1 for k in sent if k in answers)
+    note(f"soak: {seconds:.0f} s, sent {len(sent)} messages + {junk} garbage; answered "
+         f"{answered}; unanswered while a daemon ran {len(unanswered)}; "
+         f"{len(down)} sent during the restart, before the new daemon's first status "
+         f"({len([k for k in down if k in answers])} of them answered); lost upstream "
+         f"(optrid's gaps + kernel drops) {lost}; duplicates {dup}")
+    note(f"answers per daemon {by_daemon}; overlap flagged while B ran: {overlaps}")
+    for r in runs:
+        note(f"optrid pid {r['pid']}: RSS {r['rss0'] / 1024:.1f} MB at the start, "
+             f"{r['rss1'] / 1024:.1f} MB at the end; exit {r.get('rc')}")
+    if lat:
+        note(f"latency: p50 {np.percentile(lat, 50) / 1e3:.1f} ms, p99 "
+             f"{np.percentile(lat, 99) / 1e3:.1f} ms")
+    check(not unanswered and dup == 0, f"{len(unanswered)} unanswered, {dup} duplicates")
+    check(all(r.get("rc") == 0 for r in runs), "a daemon exited non-zero")
+
+
 CASES = {
     "startup": case_startup,
     "replay": case_replay,
@@ -1541,6 +1665,7 @@ CASES = {
     "damaged_logs": case_damaged_logs,
     "overlapping_daemons": case_overlapping_daemons,
     "many_channels": case_many_channels,
+    "soak": case_soak,  # make bench, not ctest
 }
 
 
@@ -1581,6 +1706,7 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--replay")
     ap.add_argument("--house")
+    ap.add_argument("--seconds", type=float, default=600.0, help="the soak's length")
     ap.add_argument("--lcm-logger", default="lcm-logger")
     ap.add_argument("--lcm-logplayer", default="lcm-logplayer")
     ap.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
