@@ -51,6 +51,7 @@ add_library(optri_objects OBJECT
   src/point_status.c
   src/result.c
   src/triangulate.c
+  src/robust.c
   src/batch.c)
 # Position-independent objects serve a shared liboptri; bare metal (the
 # Cortex-M toolchain file, cmake/arm-none-eabi-cortex-m4f.cmake) links

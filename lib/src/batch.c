@@ -16,7 +16,7 @@
 #include "batch.h"
 #include "covariance.h"
 #include "optri/optri.h"
-#include "triangulate.h"
+#include "robust.h"
 
 #ifdef OPTRI_WITH_THREADS
 #include <pthread.h>
@@ -44,7 +44,7 @@ static void run_lean(const job_t *j, size_t i)
     const optri_points_out_t *o = j->out;
     const int nv = j->rig->n_views;
     optri_point_t pt;
-    optri_point_triangulate(j->rig, j->opt, j->support, j->x_pix + i * (size_t)nv,
+    optri_point_robust(j->rig, j->opt, j->support, j->x_pix + i * (size_t)nv,
                             j->mask ? &j->mask[i] : NULL, &pt,
                             o->x_corr_pix ? o->x_corr_pix + i * (size_t)nv : NULL);
     if (o->X_world)
@@ -61,6 +61,8 @@ static void run_lean(const job_t *j, size_t i)
             o->X_h[i][c] = pt.X_h[c];
     if (o->views)
         o->views[i] = pt.views;
+    if (o->rejected)
+        o->rejected[i] = pt.rejected;
     if (o->covariance || o->sigma_px) {
         double V[3][3], sigma = NAN;
         optri_point_covariance(j->rig, pt.X_world, pt.views, pt.err_px2, j->opt->sigma_px, V,
@@ -85,8 +87,8 @@ static void run_range(const job_t *j, size_t begin, size_t end)
     for (size_t i = begin; i < end; ++i) {
         optri_point_t pt;
         optri_result_fill_nan(&j->res[i], OPTRI_OK, j->rig->n_views);
-        optri_point_triangulate(j->rig, j->opt, j->support, j->x_pix + i * v, NULL, &pt,
-                                j->res[i].x_corr_pix);
+        optri_point_robust(j->rig, j->opt, j->support, j->x_pix + i * v, NULL, &pt,
+                           j->res[i].x_corr_pix);
         optri_result_from_point(&pt, &j->res[i]);
     }
 }
@@ -181,6 +183,8 @@ static void fill_refused(const job_t *j)
                 o->X_h[i][c] = NAN;
         if (o->views)
             o->views[i] = 0;
+        if (o->rejected)
+            o->rejected[i] = 0;
         if (o->covariance)
             for (int r = 0; r < 3; ++r)
                 for (int c = 0; c < 3; ++c)

@@ -19,6 +19,15 @@ optri_options_t optri_options_default(void)
     o.tol = 1e-12;
     o.n_threads = 1;
     o.sigma_px = 0.0;
+    o.robust = OPTRI_ROBUST_OFF;
+    o.robust_px = 0.0;
+    /* One point in a thousand with no outlier loses a view: the issue's
+     * target for false rejections is 0.2 %. */
+    o.confidence = 0.999;
+    /* Two: the cost of a failing 16-view point stays at 136 subset solves
+     * (lib/doc/math.md, "Robust tracks"), and more than two wrong views in
+     * a track is rare enough to flag. */
+    o.max_rejected = 2;
     return o;
 }
 
@@ -39,6 +48,19 @@ optri_option_t optri_options_check(const optri_options_t *o)
         return OPTRI_OPTION_N_THREADS;
     if (!(o->sigma_px >= 0.0) || !isfinite(o->sigma_px))
         return OPTRI_OPTION_SIGMA_PX;
+    if (o->robust != OPTRI_ROBUST_OFF && o->robust != OPTRI_ROBUST_PX &&
+        o->robust != OPTRI_ROBUST_CHI2)
+        return OPTRI_OPTION_ROBUST;
+    /* The rule's own fields are checked only when it is on, so that a caller
+     * who never turns it on never meets them. */
+    if (o->robust != OPTRI_ROBUST_OFF) {
+        if (!(o->robust_px > 0.0) || !isfinite(o->robust_px))
+            return OPTRI_OPTION_ROBUST_PX;
+        if (o->robust == OPTRI_ROBUST_CHI2 && !(o->confidence > 0.0 && o->confidence < 1.0))
+            return OPTRI_OPTION_CONFIDENCE;
+        if (o->max_rejected < 0 || o->max_rejected > OPTRI_MAX_VIEWS - 2)
+            return OPTRI_OPTION_MAX_REJECTED;
+    }
     return OPTRI_OPTION_NONE;
 }
 
@@ -66,6 +88,14 @@ const char *optri_option_name(optri_option_t field)
         return "sigma_px";
     case OPTRI_OPTION_F0:
         return "f0";
+    case OPTRI_OPTION_ROBUST:
+        return "robust";
+    case OPTRI_OPTION_ROBUST_PX:
+        return "robust_px";
+    case OPTRI_OPTION_CONFIDENCE:
+        return "confidence";
+    case OPTRI_OPTION_MAX_REJECTED:
+        return "max_rejected";
     }
     return ""; /* not a field (a cast int); -Wswitch names a forgotten one */
 }
@@ -90,6 +120,14 @@ const char *optri_option_rule(optri_option_t field)
     case OPTRI_OPTION_F0:
         return "must be from " OPTRI_STR(OPTRI_F0_MIN) " to " OPTRI_STR(
             OPTRI_F0_MAX) " (about the image size in pixels)";
+    case OPTRI_OPTION_ROBUST:
+        return "must be off, px or chi2";
+    case OPTRI_OPTION_ROBUST_PX:
+        return "must be finite and > 0 when a robust rule is on (pixels)";
+    case OPTRI_OPTION_CONFIDENCE:
+        return "must be above 0 and below 1";
+    case OPTRI_OPTION_MAX_REJECTED:
+        return "must be a whole number from 0 to " OPTRI_STR(OPTRI_MAX_VIEWS) " - 2";
     }
     return "";
 }

@@ -62,6 +62,19 @@ optri_status_t optri_point_status(const optri_point_facts_t *f)
     return depth_verdict(&f->depths);
 }
 
+optri_status_t optri_robust_status(optri_status_t solved, optri_inliers_t inliers)
+{
+    switch (inliers) {
+    case OPTRI_INLIERS_ALL:
+        return solved;
+    case OPTRI_INLIERS_SUBSET:
+        return OPTRI_VIEWS_LEFT_OUT;
+    case OPTRI_INLIERS_NONE:
+        break;
+    }
+    return solved == OPTRI_DEGENERATE ? OPTRI_DEGENERATE : OPTRI_NO_INLIERS;
+}
+
 optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign[],
                                 const double Xh[4])
 {

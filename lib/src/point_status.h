@@ -94,6 +94,27 @@ int optri_point_determined(const optri_point_facts_t *f);
  */
 optri_status_t optri_point_status(const optri_point_facts_t *f);
 
+/* What the outlier rule (robust.c) found for a point: every view passed
+ * together, a smaller set passed, or no set of two or more views did. */
+typedef enum optri_inliers {
+    OPTRI_INLIERS_ALL = 0,
+    OPTRI_INLIERS_SUBSET = 1,
+    OPTRI_INLIERS_NONE = 2
+} optri_inliers_t;
+
+/*
+ * The status of a point under the outlier rule, from the status
+ * optri_point_status() gave the point answered with (`solved`) and what the
+ * rule found (lib/doc/math.md, "Robust tracks"):
+ *  - ALL: `solved`, as without the rule;
+ *  - SUBSET: OPTRI_VIEWS_LEFT_OUT (a subset is a candidate only when its
+ *    point is OPTRI_OK, so the left-out views are all that is wrong);
+ *  - NONE: OPTRI_DEGENERATE stays (the views do not determine the point,
+ *    which outranks any disagreement), anything else is OPTRI_NO_INLIERS --
+ *    never a silent OPTRI_OK.
+ */
+optri_status_t optri_robust_status(optri_status_t solved, optri_inliers_t inliers);
+
 /*
  * The cheirality verdict of Xh alone: step 4 of optri_point_status() on
  * optri_depth_votes() (lib/doc/math.md, "Cheirality").  Any n.

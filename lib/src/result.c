@@ -77,6 +77,7 @@ void optri_point_fill_nan(optri_point_t *pt, optri_status_t st, int n_views, dou
     pt->iterations = 0;
     pt->status = st;
     pt->views = 0;
+    pt->rejected = 0;
     if (x_corr)
         for (int k = 0; k < n_views; ++k)
             x_corr[k][0] = x_corr[k][1] = NAN;
@@ -92,6 +93,7 @@ void optri_result_fill_nan(optri_result_t *res, optri_status_t st, int from)
     res->iterations = 0;
     res->status = st;
     res->views = 0;
+    res->rejected = 0;
 }
 
 void optri_result_from_point(const optri_point_t *pt, optri_result_t *res)
@@ -104,6 +106,7 @@ void optri_result_from_point(const optri_point_t *pt, optri_result_t *res)
     res->iterations = pt->iterations;
     res->status = pt->status;
     res->views = pt->views;
+    res->rejected = pt->rejected;
 }
 
 /* A point whose distance from camera 0 exceeds 1 / OPTRI_MIN_PARALLAX
@@ -220,5 +223,6 @@ optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *t
         optri_depth_votes(n, trk->P, trk->depth_sign, Xh, &f.depths);
     pt->status = optri_point_status(&f);
     pt->views = trk->views;
+    pt->rejected = 0;
     return pt->status;
 }

@@ -63,6 +63,7 @@ typedef struct optri_point {
     int iterations;
     optri_status_t status;
     uint32_t views;
+    uint32_t rejected; /* the views the outlier rule left out (robust.c) */
 } optri_point_t;
 
 /* NaN in every output, no iterations, no views, status st; x_corr (NULL,

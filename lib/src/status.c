@@ -18,6 +18,10 @@ const char *optri_status_str(optri_status_t s)
         return "behind_camera";
     case OPTRI_DEGENERATE:
         return "degenerate";
+    case OPTRI_VIEWS_LEFT_OUT:
+        return "views_left_out";
+    case OPTRI_NO_INLIERS:
+        return "no_inliers";
     case OPTRI_ERR_NULL:
         return "null_argument";
     case OPTRI_ERR_SIZE:

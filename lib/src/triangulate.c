@@ -18,6 +18,7 @@
 #include "point_status.h"
 #include "reconstruct.h"
 #include "result.h"
+#include "robust.h"
 #include "tolerances.h"
 #include "triangulate.h"
 
@@ -372,7 +373,8 @@ optri_status_t optri_rig_triangulate(const optri_rig_t *rig, const optri_options
      * optri_point_finish(). */
     optri_result_fill_nan(res, OPTRI_OK, rig->n_views);
     optri_point_t pt;
-    st = optri_point_triangulate(rig, opt, st, x_pix, NULL, &pt, res->x_corr_pix);
+    /* Through the outlier rule, which is the policy itself when it is off. */
+    st = optri_point_robust(rig, opt, st, x_pix, NULL, &pt, res->x_corr_pix);
     optri_result_from_point(&pt, res);
     return st;
 }

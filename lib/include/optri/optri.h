@@ -109,6 +109,22 @@ typedef enum optri_solver {
     OPTRI_SOLVER_FAST = 2
 } optri_solver_t;
 
+/* The outlier rule of robust tracks (lib/doc/math.md, "Robust tracks"): when
+ * the point of all a track's views fails it, the point is answered from the
+ * largest set of the views that passes (least E among sets of one size). */
+typedef enum optri_robust {
+    /* No rule (the default): every view is used, as before. */
+    OPTRI_ROBUST_OFF = 0,
+    /* A set passes when every view's own reprojection error at its point is
+     * at most robust_px pixels (COLMAP's max_error). */
+    OPTRI_ROBUST_PX = 1,
+    /* A set of n views passes when f0^2 E / sigma^2, sigma = robust_px, is
+     * at most the `confidence` quantile of chi^2 with 2n - 3 degrees of
+     * freedom: the distribution of the optimum's E under Gaussian noise of
+     * sigma pixels per coordinate. */
+    OPTRI_ROBUST_CHI2 = 2
+} optri_robust_t;
+
 /* Options in.  Get the defaults from optri_options_default(), then change
  * what you need. */
 typedef struct optri_options {
@@ -132,6 +148,19 @@ typedef struct optri_options {
      * coordinate, in pixels.  0 (the default): estimated for each point
      * from its own residual, sigma^2 = err_px2 / (2n - 3) for n views. */
     double sigma_px;
+    /* Robust tracks (optri_robust_t): the rule, default OPTRI_ROBUST_OFF. */
+    optri_robust_t robust;
+    /* The rule's pixels: the per-view threshold (OPTRI_ROBUST_PX) or the
+     * noise sigma (OPTRI_ROBUST_CHI2); finite and > 0 when a rule is on. */
+    double robust_px;
+    /* OPTRI_ROBUST_CHI2: the probability that a point with no outlier
+     * passes, in (0, 1); default 0.999. */
+    double confidence;
+    /* The most views a point may lose, 0 .. OPTRI_MAX_VIEWS - 2, default 2
+     * (0: flag a failing point, search nothing).  It bounds the work of a
+     * failing n-view point to sum_{r=1..max_rejected} C(n, r) solves of
+     * view subsets (136 at n = 16 with the default). */
+    int max_rejected;
 } optri_options_t;
 
 /* The defaults described above. */
@@ -147,7 +176,11 @@ typedef enum optri_option {
     OPTRI_OPTION_TOL,
     OPTRI_OPTION_N_THREADS,
     OPTRI_OPTION_SIGMA_PX,
-    OPTRI_OPTION_F0 /* the rig's scale constant (optri_rig_init()) */
+    OPTRI_OPTION_F0, /* the rig's scale constant (optri_rig_init()) */
+    OPTRI_OPTION_ROBUST,
+    OPTRI_OPTION_ROBUST_PX,
+    OPTRI_OPTION_CONFIDENCE,
+    OPTRI_OPTION_MAX_REJECTED
 } optri_option_t;
 
 /*
@@ -349,6 +382,9 @@ typedef struct optri_result {
     /* The views the point was triangulated from (bit k: view k); their
      * count is 2 .. n_views.  x_corr_pix of the others is NaN. */
     uint32_t views;
+    /* The views the outlier rule left out (opt->robust): observed, but not
+     * in `views`; 0 without a rule, or when every view passed. */
+    uint32_t rejected;
 } optri_result_t;
 
 /*
@@ -380,6 +416,13 @@ typedef struct optri_result {
  *                        matches on their epipoles; a point on the line of
  *                        all the centres) -- X_world is then one point of
  *                        that line, the corrected points still optimal;
+ *   with an outlier rule (opt->robust) also
+ *   OPTRI_VIEWS_LEFT_OUT the views of res->rejected failed the rule: the
+ *                        point is the OPTRI_OK global minimum of the
+ *                        largest passing set, res->views;
+ *   OPTRI_NO_INLIERS     no set of two or more views passes (two views
+ *                        that disagree: which one is wrong cannot be
+ *                        told): res is the point of all the views;
  *   OPTRI_ERR_NULL, OPTRI_ERR_NONFINITE (a coordinate is Inf, or one of a
  *   pair is NaN), OPTRI_ERR_SIZE (fewer than two views observed),
  *   OPTRI_ERR_OPTION (optri_options_check() names the field),
@@ -430,6 +473,9 @@ typedef struct optri_points_out {
     /* The sigma each covariance used, pixels: opt->sigma_px when that is
      * > 0, else the point's own estimate sqrt(err_px2 / (2n - 3)). */
     double *sigma_px;
+    /* The views the outlier rule left out of each point (opt->robust; last,
+     * so that initialisers written before it still fill the fields above). */
+    uint32_t *rejected;
 } optri_points_out_t;
 
 /*

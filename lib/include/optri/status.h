@@ -41,9 +41,15 @@ typedef enum optri_status {
     OPTRI_NOT_CONVERGED = 1, /* iteration cap reached or oscillation detected  */
     OPTRI_BEHIND_CAMERA = 2, /* the point is in front of some cameras and
                                 behind others (depth signs disagree)           */
-    OPTRI_DEGENERATE = 3     /* the data do not determine the point: parallel
+    OPTRI_DEGENERATE = 3,    /* the data do not determine the point: parallel
                                 rays, coincident camera centres, a point at
                                 infinity, every ray on one line              */
+    /* Outcomes of the outlier rule (optri_options_t.robust) only. */
+    OPTRI_VIEWS_LEFT_OUT = 4, /* some views failed the rule and were left out:
+                                 the point, OK otherwise, is that of the
+                                 passing views (result.views, .rejected)    */
+    OPTRI_NO_INLIERS = 5      /* no set of two or more views passes the rule:
+                                 the point of all the views, flagged        */
 } optri_status_t;
 
 /* A short lower-case name for s, e.g. "ok", "not_converged", "bad_input"
