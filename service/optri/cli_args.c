@@ -16,7 +16,11 @@ enum {
     OPT_NO_PROGRESS,
     OPT_VERSION,
     OPT_COVARIANCE,
-    OPT_SIGMA
+    OPT_SIGMA,
+    OPT_ROBUST,
+    OPT_ROBUST_SIGMA,
+    OPT_CONFIDENCE,
+    OPT_MAX_REJECTED
 };
 
 void cli_args_usage(FILE *fp)
@@ -24,7 +28,9 @@ void cli_args_usage(FILE *fp)
     fprintf(fp,
             "Usage: optri triangulate --camera P0.txt --camera P1.txt [--camera P2.txt ...]\n"
             "                         [--method optimal|linear] [--f0 %g] [-o out.csv]\n"
-            "                         [--covariance [--sigma PX]] [points.txt]\n"
+            "                         [--covariance [--sigma PX]] [--robust PX |\n"
+            "                         --robust-sigma PX [--confidence P]] [--max-rejected N]\n"
+            "                         [points.txt]\n"
             "       optri --help | --version\n"
             "\n"
             "Triangulate point tracks seen by calibrated cameras: 2 to %d views for\n"
@@ -46,6 +52,18 @@ void cli_args_usage(FILE *fp)
             "                     sqrt(err_px2 / (2n - 3)) for n views, unless --sigma\n"
             "      --sigma PX     the pixel noise for --covariance (standard deviation of\n"
             "                     each coordinate, pixels)\n"
+            "      --robust PX    leave out the views that disagree: a view is an inlier\n"
+            "                     when its own reprojection error is at most PX pixels;\n"
+            "                     a track that fails is answered from the largest set of\n"
+            "                     its views that passes (least error among equals)\n"
+            "      --robust-sigma PX  the same with the chi-square test: a set of n views\n"
+            "                     passes when err_px2 / PX^2 is at most the --confidence\n"
+            "                     quantile of chi^2 with 2n - 3 degrees of freedom\n"
+            "      --confidence P for --robust-sigma, in (0, 1) (default 0.999)\n"
+            "      --max-rejected N  the most views a track may lose (default 2); a\n"
+            "                     failing n-view track costs up to sum C(n, r), r <= N,\n"
+            "                     solves.  Both rules add the columns views,rejected: bit\n"
+            "                     masks (bit k: view k) of the views used and left out\n"
             "      --threads N    worker threads, 0 to %d (default 1; 0: one per CPU);\n"
             "                     the output does not depend on N\n"
             "      --no-progress  never show the progress bar (it is shown only when\n"
@@ -62,7 +80,8 @@ void cli_args_usage(FILE *fp)
             "row per track in input order.  err_px2 is the squared pixel distance from\n"
             "the observed to the corrected points x0,y0,..., summed over the views the\n"
             "track has (the corrected columns of the others are nan); status is ok,\n"
-            "not_converged, behind_camera, degenerate or bad_input.  A line that is not a\n"
+            "not_converged, behind_camera, degenerate, views_left_out, no_inliers (the\n"
+            "last two with a robust rule only) or bad_input.  A line that is not a\n"
             "track (wrong count, not a number, Inf, an empty field, one coordinate of a\n"
             "view missing, fewer than two views) gets bad_input and NaN values.\n"
             "\n"
@@ -117,6 +136,45 @@ static int parse_sigma(const char *text, double *sigma)
     return 0;
 }
 
+/* The robust rule's numbers, through the core's check of a rule that is
+ * on: robust_px (> 0), confidence (0, 1), max_rejected. */
+static int parse_robust(const char *text, optri_option_t field, cli_args_t *args)
+{
+    char *end;
+    optri_options_t o = optri_options_default();
+    o.robust = args->robust != OPTRI_ROBUST_OFF ? args->robust : OPTRI_ROBUST_CHI2;
+    o.robust_px = 1.0;
+    if (field == OPTRI_OPTION_MAX_REJECTED) {
+        errno = 0;
+        long v = strtol(text, &end, 10);
+        if (end == text || *end != '\0' || errno != 0 || v < INT_MIN || v > INT_MAX) {
+            return -1;
+        }
+        o.max_rejected = (int)v;
+    } else {
+        const double v = strtod(text, &end);
+        if (end == text || *end != '\0') {
+            return -1;
+        }
+        if (field == OPTRI_OPTION_CONFIDENCE) {
+            o.confidence = v;
+        } else {
+            o.robust_px = v;
+        }
+    }
+    if (optri_options_check(&o) != OPTRI_OPTION_NONE) {
+        return -1;
+    }
+    if (field == OPTRI_OPTION_MAX_REJECTED) {
+        args->max_rejected = o.max_rejected;
+    } else if (field == OPTRI_OPTION_CONFIDENCE) {
+        args->confidence = o.confidence;
+    } else {
+        args->robust_px = o.robust_px;
+    }
+    return 0;
+}
+
 static int parse_f0(const char *text, double *f0)
 {
     char *end;
@@ -147,6 +205,10 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
         {"no-progress", no_argument, NULL, OPT_NO_PROGRESS},
         {"covariance", no_argument, NULL, OPT_COVARIANCE},
         {"sigma", required_argument, NULL, OPT_SIGMA},
+        {"robust", required_argument, NULL, OPT_ROBUST},
+        {"robust-sigma", required_argument, NULL, OPT_ROBUST_SIGMA},
+        {"confidence", required_argument, NULL, OPT_CONFIDENCE},
+        {"max-rejected", required_argument, NULL, OPT_MAX_REJECTED},
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, OPT_VERSION},
         {NULL, 0, NULL, 0}};
@@ -161,7 +223,14 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
     args->n_threads = 1;
     args->covariance = 0;
     args->sigma_px = 0.0;
-    int sigma_given = 0;
+    {
+        const optri_options_t d = optri_options_default();
+        args->robust = d.robust;
+        args->robust_px = d.robust_px;
+        args->confidence = d.confidence;
+        args->max_rejected = d.max_rejected;
+    }
+    int sigma_given = 0, confidence_given = 0, max_rejected_given = 0;
 
     if (argc < 2) {
         usage_error(err, "no command given", NULL);
@@ -235,6 +304,33 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
             }
             sigma_given = 1;
             break;
+        case OPT_ROBUST:
+        case OPT_ROBUST_SIGMA:
+            if (args->robust != OPTRI_ROBUST_OFF) {
+                usage_error(err, "give one of --robust and --robust-sigma, once; the extra is",
+                            optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            args->robust = opt == OPT_ROBUST ? OPTRI_ROBUST_PX : OPTRI_ROBUST_CHI2;
+            if (parse_robust(optarg, OPTRI_OPTION_ROBUST_PX, args) != 0) {
+                rule_error(err, opt == OPT_ROBUST ? "--robust" : "--robust-sigma",
+                           OPTRI_OPTION_ROBUST_PX, optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            break;
+        case OPT_CONFIDENCE:
+        case OPT_MAX_REJECTED: {
+            const optri_option_t f =
+                opt == OPT_CONFIDENCE ? OPTRI_OPTION_CONFIDENCE : OPTRI_OPTION_MAX_REJECTED;
+            if (parse_robust(optarg, f, args) != 0) {
+                rule_error(err, opt == OPT_CONFIDENCE ? "--confidence" : "--max-rejected", f,
+                           optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            confidence_given |= opt == OPT_CONFIDENCE;
+            max_rejected_given |= opt == OPT_MAX_REJECTED;
+            break;
+        }
         case OPT_NO_PROGRESS:
             args->progress = 0;
             break;
@@ -273,6 +369,14 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
                  args->method == OPTRI_METHOD_OPTIMAL ? "optimal" : "linear",
                  optri_method_max_views(args->method), args->n_cameras);
         usage_error(err, what, NULL);
+        return CLI_ARGS_USAGE_ERROR;
+    }
+    if (confidence_given && args->robust != OPTRI_ROBUST_CHI2) {
+        usage_error(err, "--confidence sets the test of --robust-sigma, which is not given", NULL);
+        return CLI_ARGS_USAGE_ERROR;
+    }
+    if (max_rejected_given && args->robust == OPTRI_ROBUST_OFF) {
+        usage_error(err, "--max-rejected bounds --robust or --robust-sigma, neither given", NULL);
         return CLI_ARGS_USAGE_ERROR;
     }
     if (sigma_given && !args->covariance) {

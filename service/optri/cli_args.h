@@ -20,6 +20,10 @@ typedef struct cli_args {
                                 (the range is the core's, optri_options_check) */
     int covariance;          /* --covariance: six covariance columns */
     double sigma_px;         /* --sigma: pixel noise for them; 0: estimated */
+    optri_robust_t robust;   /* --robust (PX), --robust-sigma (CHI2), else OFF */
+    double robust_px;        /* their pixels: the threshold, or sigma        */
+    double confidence;       /* --confidence, for --robust-sigma             */
+    int max_rejected;        /* --max-rejected                               */
 } cli_args_t;
 
 typedef enum cli_args_outcome {

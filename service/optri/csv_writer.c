@@ -24,7 +24,7 @@ static void put_number(FILE *fp, double v)
     }
 }
 
-void csv_write_header(FILE *fp, int n_views, int cov)
+void csv_write_header(FILE *fp, int n_views, int cov, int robust)
 {
     int k;
     fputs("X,Y,Z,err_px2,iterations,status", fp);
@@ -34,17 +34,21 @@ void csv_write_header(FILE *fp, int n_views, int cov)
     if (cov) {
         fputs(",cov_xx,cov_xy,cov_xz,cov_yy,cov_yz,cov_zz", fp);
     }
+    if (robust) {
+        fputs(",views,rejected", fp);
+    }
     fputc('\n', fp);
 }
 
 void csv_write_row(FILE *fp, int n_views, const double X[3], double err_px2, int iterations,
-                   optri_status_t status, const double (*x_corr)[2], const double (*cov)[3])
+                   optri_status_t status, const double (*x_corr)[2], const double (*cov)[3],
+                   const uint32_t masks[2])
 {
     /* The upper triangle, row by row. */
     static const int cov_r[6] = {0, 0, 0, 1, 1, 2}, cov_c[6] = {0, 1, 2, 1, 2, 2};
     int k;
     if (status < 0) {
-        csv_write_bad_input(fp, n_views, cov != NULL);
+        csv_write_bad_input(fp, n_views, cov != NULL, masks != NULL);
         return;
     }
     put_number(fp, X[0]);
@@ -67,10 +71,13 @@ void csv_write_row(FILE *fp, int n_views, const double X[3], double err_px2, int
             put_number(fp, cov[cov_r[k]][cov_c[k]]);
         }
     }
+    if (masks != NULL) {
+        fprintf(fp, ",%lu,%lu", (unsigned long)masks[0], (unsigned long)masks[1]);
+    }
     fputc('\n', fp);
 }
 
-void csv_write_bad_input(FILE *fp, int n_views, int cov)
+void csv_write_bad_input(FILE *fp, int n_views, int cov, int robust)
 {
     int k;
     fputs("nan,nan,nan,nan,0,bad_input", fp);
@@ -79,6 +86,9 @@ void csv_write_bad_input(FILE *fp, int n_views, int cov)
     }
     if (cov) {
         fputs(",nan,nan,nan,nan,nan,nan", fp);
+    }
+    if (robust) {
+        fputs(",0,0", fp);
     }
     fputc('\n', fp);
 }

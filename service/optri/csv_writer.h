@@ -16,17 +16,21 @@
 const char *csv_status_word(optri_status_t s);
 
 /* The header row for n_views views, with the six covariance columns
- * cov_xx,cov_xy,cov_xz,cov_yy,cov_yz,cov_zz when cov is non-zero. */
-void csv_write_header(FILE *fp, int n_views, int cov);
+ * cov_xx,cov_xy,cov_xz,cov_yy,cov_yz,cov_zz when cov is non-zero, then
+ * views,rejected when robust is non-zero (an outlier rule is on). */
+void csv_write_header(FILE *fp, int n_views, int cov, int robust);
 
 /* One row: the point X, its error, iterations and status, the n_views
- * corrected points x_corr (NaN for a view the track lacks) and, when cov is
- * not NULL, the upper triangle of the 3x3 covariance.  A negative status
- * gives a bad_input row. */
+ * corrected points x_corr (NaN for a view the track lacks), when cov is
+ * not NULL the upper triangle of the 3x3 covariance, and when masks is not
+ * NULL the bit masks masks[0] (views used) and masks[1] (views rejected),
+ * as integers (bit k: view k).  A negative status gives a bad_input row. */
 void csv_write_row(FILE *fp, int n_views, const double X[3], double err_px2, int iterations,
-                   optri_status_t status, const double (*x_corr)[2], const double (*cov)[3]);
+                   optri_status_t status, const double (*x_corr)[2], const double (*cov)[3],
+                   const uint32_t masks[2]);
 
-/* A bad_input row: NaN everywhere, 0 iterations (cov: as in the header). */
-void csv_write_bad_input(FILE *fp, int n_views, int cov);
+/* A bad_input row: NaN everywhere, 0 iterations, masks 0 (cov, robust: as
+ * in the header). */
+void csv_write_bad_input(FILE *fp, int n_views, int cov, int robust);
 
 #endif /* OPTRI_SERVICE_CSV_WRITER_H */

@@ -186,6 +186,10 @@ int main(int argc, char **argv)
     opt.method = args.method;
     opt.n_threads = args.n_threads;
     opt.sigma_px = args.sigma_px;
+    opt.robust = args.robust;
+    opt.robust_px = args.robust_px;
+    opt.confidence = args.confidence;
+    opt.max_rejected = args.max_rejected;
 
     in = open_input(args.input_path, &in_size);
     if (in == NULL) {

@@ -25,6 +25,10 @@ track_status_column_t track_stream_status_index(optri_status_t s)
         return TRACK_BEHIND_CAMERA;
     case OPTRI_DEGENERATE:
         return TRACK_DEGENERATE;
+    case OPTRI_VIEWS_LEFT_OUT:
+        return TRACK_VIEWS_LEFT_OUT;
+    case OPTRI_NO_INLIERS:
+        return TRACK_NO_INLIERS;
     default:
         return TRACK_BAD_INPUT;
     }
@@ -43,6 +47,8 @@ typedef struct chunk {
     int *iterations;
     double (*x_corr)[2]; /* n_views per good track */
     double (*cov)[3][3]; /* per good track, when asked for */
+    uint32_t *views;     /* per good track, with a robust rule: views used */
+    uint32_t *rejected;  /* ... and views left out                       */
     unsigned char *good; /* per input row: 1 good, 0 bad_input */
 } chunk_t;
 
@@ -57,12 +63,14 @@ static void chunk_free(chunk_t *c)
         free(c->iterations);
         free(c->x_corr);
         free(c->cov);
+        free(c->views);
+        free(c->rejected);
         free(c->good);
         free(c);
     }
 }
 
-static chunk_t *chunk_alloc(int n_views, int covariance)
+static chunk_t *chunk_alloc(int n_views, int covariance, int robust)
 {
     const size_t n = TRACK_STREAM_CHUNK, nv = (size_t)n_views;
     chunk_t *c = calloc(1, sizeof *c);
@@ -77,10 +85,12 @@ static chunk_t *chunk_alloc(int n_views, int covariance)
     c->iterations = malloc(n * sizeof *c->iterations);
     c->x_corr = malloc(n * nv * sizeof *c->x_corr);
     c->cov = covariance ? malloc(n * sizeof *c->cov) : NULL;
+    c->views = robust ? malloc(n * sizeof *c->views) : NULL;
+    c->rejected = robust ? malloc(n * sizeof *c->rejected) : NULL;
     c->good = malloc(n);
     if (c->x_pix == NULL || c->line == NULL || c->X == NULL || c->err == NULL ||
         c->status == NULL || c->iterations == NULL || c->x_corr == NULL ||
-        (covariance && c->cov == NULL) || c->good == NULL) {
+        (covariance && c->cov == NULL) || (robust && (c->views == NULL || c->rejected == NULL)) || c->good == NULL) {
         chunk_free(c);
         return NULL;
     }
@@ -120,7 +130,8 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
     const int n_views = rig->n_views;
     const size_t n_values = 2 * (size_t)n_views;
     track_stream_outcome_t outcome = TRACK_STREAM_OK;
-    chunk_t *c = chunk_alloc(n_views, covariance);
+    const int robust = opt->robust != OPTRI_ROBUST_OFF;
+    chunk_t *c = chunk_alloc(n_views, covariance, robust);
     double values[2 * OPTRI_MAX_VIEWS];
     int at_end = 0;
 
@@ -131,7 +142,7 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
     }
     record_reader_init(&c->reader, in, n_values);
     record_reader_allow_missing(&c->reader);
-    csv_write_header(out, n_views, covariance);
+    csv_write_header(out, n_views, covariance, robust);
 
     while (!at_end) {
         size_t n_rows = 0, n_good = 0, i, j;
@@ -176,6 +187,8 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
             o.iterations = c->iterations;
             o.x_corr_pix = c->x_corr;
             o.covariance = c->cov;
+            o.views = c->views; /* NULL without a rule */
+            o.rejected = c->rejected;
             st = optri_rig_triangulate_points(rig, opt, n_good, (const double(*)[2])c->x_pix, NULL,
                                               &o);
             if (st != OPTRI_OK) {
@@ -190,10 +203,13 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
             optri_status_t row_status = OPTRI_ERR_NONFINITE;
             if (c->good[i]) {
                 if (st == OPTRI_OK) {
+                    const uint32_t masks[2] = {robust ? c->views[j] : 0,
+                                               robust ? c->rejected[j] : 0};
                     row_status = c->status[j];
                     csv_write_row(out, n_views, c->X[j], c->err[j], c->iterations[j], row_status,
                                   (const double(*)[2])(c->x_corr + j * (size_t)n_views),
-                                  covariance ? (const double(*)[3])c->cov[j] : NULL);
+                                  covariance ? (const double(*)[3])c->cov[j] : NULL,
+                                  robust ? masks : NULL);
                     if (row_status < 0 &&
                         (stats->first_bad_line == 0 || c->line[j] < stats->first_bad_line)) {
                         stats->first_bad_line = c->line[j];
@@ -202,11 +218,11 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
                             n_views, stats->first_bad_reason, sizeof stats->first_bad_reason);
                     }
                 } else {
-                    csv_write_bad_input(out, n_views, covariance);
+                    csv_write_bad_input(out, n_views, covariance, robust);
                 }
                 j++;
             } else {
-                csv_write_bad_input(out, n_views, covariance);
+                csv_write_bad_input(out, n_views, covariance, robust);
             }
             stats->by_status[track_stream_status_index(row_status)]++;
         }

@@ -31,7 +31,9 @@ typedef enum track_status_column {
     TRACK_NOT_CONVERGED,
     TRACK_BEHIND_CAMERA,
     TRACK_DEGENERATE,
-    TRACK_BAD_INPUT, /* every caller error of the core */
+    TRACK_VIEWS_LEFT_OUT, /* --robust: some views failed the rule */
+    TRACK_NO_INLIERS,     /* --robust: no set of two views passed */
+    TRACK_BAD_INPUT,      /* every caller error of the core */
     TRACK_STATUS_COLUMNS
 } track_status_column_t;
 

@@ -42,6 +42,7 @@ set(_cli_cases
   missing_views_are_nan_or_star_pairs_and_left_out
   lone_nan_and_single_views_are_bad_input
   covariance_columns_are_the_kcr_bound
+  robust_leaves_out_the_wrong_view_and_names_it
   house_every_observed_view_optimal_not_above_linear
   missing_points_file_exits_2_naming_it
   write_error_exits_1

@@ -627,6 +627,53 @@ t_covariance_columns_are_the_kcr_bound() {
     expect_usage_error "--sigma nan" triangulate $(cams 5) --covariance --sigma nan n5.txt
 }
 
+# The wrong view of a track left out and named: view 2 of every odd row is
+# 80 px off.  The oracle is the same track with view 2 marked missing, run
+# without a rule: the robust row must be that row (X, err_px2), with
+# views 59 (all six but view 2) and rejected 4; the even rows are as today.
+t_robust_leaves_out_the_wrong_view_and_names_it() {
+    awk -v dir=. -v n=40 -v views=6 -f "$SRC/scene.awk" || fail "scene.awk failed"
+    noisy pts6.txt n6.txt
+    awk '{ if (NR % 2) $5 = sprintf("%.17g", $5 + 80); print }' n6.txt >bad6.txt
+    awk '{ if (NR % 2) { $5 = "*"; $6 = "*" } print }' n6.txt >miss6.txt
+    # shellcheck disable=SC2046
+    run plain.csv err.txt triangulate $(cams 6) n6.txt
+    # shellcheck disable=SC2046
+    run left.csv err.txt triangulate $(cams 6) miss6.txt
+    for rule in "--robust 5" "--robust-sigma 1" "--robust-sigma 1 --confidence 0.99 --max-rejected 1"; do
+        # shellcheck disable=SC2046,SC2086
+        run r.csv err.txt triangulate $(cams 6) $rule bad6.txt
+        expect_rc 0 "$rule"
+        [ "$(head -n 1 r.csv)" = "$(head -n 1 plain.csv),views,rejected" ] ||
+            fail "$rule: header is '$(head -n 1 r.csv)'"
+        awk -F, -v rule="$rule" '
+            FNR == 1 { file++; next }
+            file == 1 { plain[FNR] = $1 "," $2 "," $3 "," $4 "," $6; next }
+            file == 2 { left[FNR] = $1 "," $2 "," $3 "," $4; next }
+            {
+                odd = (FNR - 1) % 2
+                want = odd ? left[FNR] ",views_left_out,59,4" : plain[FNR] ",63,0"
+                got = $1 "," $2 "," $3 "," $4 "," $6 "," $19 "," $20
+                if (got != want) { printf "%s, row %d: %s, expected %s\n", rule, FNR - 1, got, want; exit 1 }
+                checked++
+            }
+            END { if (checked != 40) { print "checked " checked " rows"; exit 1 } }' \
+            plain.csv left.csv r.csv || fail "$rule: not the answer of the views that agree"
+    done
+    # shellcheck disable=SC2046
+    expect_usage_error "--robust 0" triangulate $(cams 6) --robust 0 n6.txt
+    grep -q "robust must be finite and > 0" err.txt || fail "the rule is not quoted: $(cat err.txt)"
+    # shellcheck disable=SC2046
+    expect_usage_error "--confidence without --robust-sigma" triangulate $(cams 6) --robust 3 \
+        --confidence 0.9 n6.txt
+    # shellcheck disable=SC2046
+    expect_usage_error "--confidence 1" triangulate $(cams 6) --robust-sigma 1 --confidence 1 n6.txt
+    # shellcheck disable=SC2046
+    expect_usage_error "--max-rejected alone" triangulate $(cams 6) --max-rejected 1 n6.txt
+    # shellcheck disable=SC2046
+    expect_usage_error "both rules" triangulate $(cams 6) --robust 3 --robust-sigma 1 n6.txt
+}
+
 t_house_every_observed_view_optimal_not_above_linear() {
     [ -r "$HOUSE/2D/house.nview-corners" ] || fail "no Model House data in $HOUSE"
     # Every track with all its views, the missing ones "* *" or "nan nan".
