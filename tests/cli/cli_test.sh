@@ -640,7 +640,7 @@ t_robust_leaves_out_the_wrong_view_and_names_it() {
     run plain.csv err.txt triangulate $(cams 6) n6.txt
     # shellcheck disable=SC2046
     run left.csv err.txt triangulate $(cams 6) miss6.txt
-    for rule in "--robust 5" "--robust-sigma 1" "--robust-sigma 1 --confidence 0.99 --max-rejected 1"; do
+    for rule in "--robust 5" "--robust-sigma 1" "--robust-sigma 1 --confidence 0.9999 --max-rejected 1"; do
         # shellcheck disable=SC2046,SC2086
         run r.csv err.txt triangulate $(cams 6) $rule bad6.txt
         expect_rc 0 "$rule"

@@ -69,9 +69,10 @@ static PyArrayObject *as_double(PyObject *obj, const char *what, int ndim)
  * message, the rule, is the core's). */
 static const char *option_name(optri_option_t f)
 {
-    return f == OPTRI_OPTION_N_THREADS  ? "threads"
-           : f == OPTRI_OPTION_SIGMA_PX ? "sigma"
-                                        : optri_option_name(f);
+    return f == OPTRI_OPTION_N_THREADS    ? "threads"
+           : f == OPTRI_OPTION_SIGMA_PX   ? "sigma"
+           : f == OPTRI_OPTION_ROBUST_PX  ? "robust"
+                                          : optri_option_name(f);
 }
 
 /* ValueError "<name> <the core's rule>, got <repr(value)>". */
@@ -140,7 +141,7 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
     const int nv = rig->n_views;
     const size_t n = (size_t)PyArray_DIMS(x)[0];
     PyArrayObject *X = NULL, *Xh = NULL, *err = NULL, *status = NULL, *iters = NULL, *corr = NULL;
-    PyArrayObject *views = NULL, *cov = NULL, *sig = NULL;
+    PyArrayObject *views = NULL, *rejected = NULL, *cov = NULL, *sig = NULL;
     PyObject *ret = NULL;
     const optri_options_t opt = *optp;
     const npy_intp d1[1] = {(npy_intp)n}, d2[2] = {(npy_intp)n, 3}, d4[2] = {(npy_intp)n, 4};
@@ -154,11 +155,13 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
     iters = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_INT32);
     corr = (PyArrayObject *)PyArray_SimpleNew(3, d3, NPY_DOUBLE);
     views = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_UINT32);
+    rejected = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_UINT32);
     if (want_cov) {
         cov = (PyArrayObject *)PyArray_SimpleNew(3, d33, NPY_DOUBLE);
         sig = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_DOUBLE);
     }
-    if (!X || !Xh || !err || !status || !iters || !corr || !views || (want_cov && (!cov || !sig))) {
+    if (!X || !Xh || !err || !status || !iters || !corr || !views || !rejected ||
+        (want_cov && (!cov || !sig))) {
         if (!PyErr_Occurred())
             PyErr_NoMemory();
         goto done;
@@ -177,6 +180,7 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
         out.iterations = (int *)PyArray_DATA(iters) + i0;
         out.x_corr_pix = (double(*)[2])PyArray_DATA(corr) + i0 * (size_t)nv;
         out.views = (uint32_t *)PyArray_DATA(views) + i0;
+        out.rejected = (uint32_t *)PyArray_DATA(rejected) + i0;
         if (want_cov) {
             out.covariance = (double(*)[3][3])PyArray_DATA(cov) + i0;
             out.sigma_px = (double *)PyArray_DATA(sig) + i0;
@@ -196,8 +200,9 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
         raise_status(bst, "triangulate");
         goto done;
     }
-    ret = Py_BuildValue("(OOOOOOiOOO)", X, Xh, err, status, iters, corr, (int)opt.method, views,
-                        want_cov ? (PyObject *)cov : Py_None, want_cov ? (PyObject *)sig : Py_None);
+    ret = Py_BuildValue("(OOOOOOiOOOO)", X, Xh, err, status, iters, corr, (int)opt.method, views,
+                        want_cov ? (PyObject *)cov : Py_None, want_cov ? (PyObject *)sig : Py_None,
+                        rejected);
 
 done:
     Py_XDECREF(X);
@@ -207,6 +212,7 @@ done:
     Py_XDECREF(iters);
     Py_XDECREF(corr);
     Py_XDECREF(views);
+    Py_XDECREF(rejected);
     Py_XDECREF(cov);
     Py_XDECREF(sig);
     return ret;
@@ -281,21 +287,27 @@ PyDoc_STRVAR(triangulate_doc,
              "Returns float64 X (N, 3), X_h (N, 4) (unit norm, w >= 0), err_px2 (N,),\n"
              "corrected (N, V, 2; NaN for missing views), int32 status (N,) and\n"
              "iterations (N,), the method used, uint32 views (N,: bit k set when view k\n"
-             "was used), covariance, sigma.  Use optri.triangulate().");
+             "was used), covariance, sigma, uint32 rejected (N,: the views the outlier\n"
+             "rule robust (0 off, 1 px, 2 chi2; robust_px, confidence, max_rejected)\n"
+             "left out).  Use optri.triangulate().");
 
 static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwargs)
 {
     static char *kwlist[] = {"Ps",  "x",       "method", "f0",       "solver",     "max_iterations",
                              "tol", "threads", "names",  "fallback", "covariance", "sigma",
-                             NULL};
+                             "robust", "robust_px", "confidence", "max_rejected", NULL};
     PyObject *Ps_obj, *x_obj, *method_obj, *solver_obj, *iter_obj, *threads_obj;
     PyObject *f0_obj, *names = Py_None, *sigma_obj = NULL;
+    PyObject *robust_obj = NULL, *robust_px_obj = NULL, *confidence_obj = NULL,
+             *max_rejected_obj = NULL;
     int fallback = 0, want_cov = 0;
     double tol;
     (void)self;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOOOdO|OppO:triangulate", kwlist, &Ps_obj,
-                                     &x_obj, &method_obj, &f0_obj, &solver_obj, &iter_obj, &tol,
-                                     &threads_obj, &names, &fallback, &want_cov, &sigma_obj))
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOOOdO|OppOOOOO:triangulate", kwlist,
+                                     &Ps_obj, &x_obj, &method_obj, &f0_obj, &solver_obj, &iter_obj,
+                                     &tol, &threads_obj, &names, &fallback, &want_cov, &sigma_obj,
+                                     &robust_obj, &robust_px_obj, &confidence_obj,
+                                     &max_rejected_obj))
         return NULL;
     /* The options, range-checked by the core. */
     optri_options_t opt = optri_options_default();
@@ -316,6 +328,24 @@ static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwar
         if (opt.sigma_px == -1.0 && PyErr_Occurred())
             return NULL;
     }
+    /* The outlier rule (robust.c): its mode, pixels, confidence, bound. */
+    int robust = OPTRI_ROBUST_OFF;
+    if (robust_obj && !int_option(robust_obj, "robust", &robust))
+        return NULL;
+    opt.robust = robust >= OPTRI_ROBUST_OFF && robust <= OPTRI_ROBUST_CHI2 ? (optri_robust_t)robust
+                                                                          : (optri_robust_t)-1;
+    if (robust_px_obj) {
+        opt.robust_px = PyFloat_AsDouble(robust_px_obj);
+        if (opt.robust_px == -1.0 && PyErr_Occurred())
+            return NULL;
+    }
+    if (confidence_obj) {
+        opt.confidence = PyFloat_AsDouble(confidence_obj);
+        if (opt.confidence == -1.0 && PyErr_Occurred())
+            return NULL;
+    }
+    if (max_rejected_obj && !int_option(max_rejected_obj, "max_rejected", &opt.max_rejected))
+        return NULL;
     const optri_option_t bad = optri_options_check(&opt);
     if (bad != OPTRI_OPTION_NONE) {
         PyObject *v = bad == OPTRI_OPTION_METHOD           ? method_obj
@@ -323,11 +353,19 @@ static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwar
                       : bad == OPTRI_OPTION_MAX_ITERATIONS ? iter_obj
                       : bad == OPTRI_OPTION_N_THREADS      ? threads_obj
                       : bad == OPTRI_OPTION_SIGMA_PX       ? sigma_obj
+                      : bad == OPTRI_OPTION_ROBUST         ? robust_obj
+                      : bad == OPTRI_OPTION_ROBUST_PX      ? robust_px_obj
+                      : bad == OPTRI_OPTION_CONFIDENCE     ? confidence_obj
+                      : bad == OPTRI_OPTION_MAX_REJECTED   ? max_rejected_obj
                                                            : NULL;
         PyObject *tol_obj = v ? NULL : PyFloat_FromDouble(tol);
         if (!v && !tol_obj)
             return NULL;
-        option_error(bad, v ? v : tol_obj);
+        if (bad == OPTRI_OPTION_ROBUST_PX && opt.robust == OPTRI_ROBUST_CHI2)
+            /* The same field, given as robust_sigma. */
+            PyErr_Format(PyExc_ValueError, "robust_sigma %s, got %R", optri_option_rule(bad), v);
+        else
+            option_error(bad, v ? v : tol_obj);
         Py_XDECREF(tol_obj);
         return NULL;
     }
@@ -461,7 +499,7 @@ static PyObject *core_option_rule(PyObject *self, PyObject *arg)
     const char *name = PyUnicode_AsUTF8(arg);
     if (!name)
         return NULL;
-    for (int f = OPTRI_OPTION_METHOD; f <= OPTRI_OPTION_F0; ++f)
+    for (int f = OPTRI_OPTION_METHOD; f <= OPTRI_OPTION_MAX_REJECTED; ++f)
         if (strcmp(name, option_name((optri_option_t)f)) == 0)
             return PyUnicode_FromString(optri_option_rule((optri_option_t)f));
     PyErr_Format(PyExc_KeyError, "%R is not an option", arg);
@@ -504,8 +542,10 @@ static PyObject *core_options_default(PyObject *self, PyObject *unused)
 {
     (void)self, (void)unused;
     const optri_options_t o = optri_options_default();
-    return Py_BuildValue("{s:i,s:i,s:i,s:d,s:i}", "method", (int)o.method, "solver", (int)o.solver,
-                         "max_iterations", o.max_iterations, "tol", o.tol, "threads", o.n_threads);
+    return Py_BuildValue("{s:i,s:i,s:i,s:d,s:i,s:d,s:i}", "method", (int)o.method, "solver",
+                         (int)o.solver, "max_iterations", o.max_iterations, "tol", o.tol,
+                         "threads", o.n_threads, "confidence", o.confidence, "max_rejected",
+                         o.max_rejected);
 }
 
 static PyMethodDef core_methods[] = {

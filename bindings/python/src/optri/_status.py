@@ -28,6 +28,8 @@ class Status(enum.IntEnum):
     NOT_CONVERGED = 1      #: iteration cap or oscillation; best point found
     BEHIND_CAMERA = 2      #: in front of some cameras and behind others
     DEGENERATE = 3         #: parallel rays, coincident centres, point at infinity
+    VIEWS_LEFT_OUT = 4     #: the outlier rule left out the views of ``rejected``
+    NO_INLIERS = 5         #: no set of two or more views passes the outlier rule
 
     @property
     def description(self) -> str:

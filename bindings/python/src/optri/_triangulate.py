@@ -40,7 +40,10 @@ class TriangulationResult:
                     (optimal falls back to linear for view counts the core's
                     optimal method does not serve, ``optri.method_max_views``).
         views:      (N,) uint32, bit k set when view k was used (the views
-                    whose point was not a NaN pair).
+                    whose point was not a NaN pair, less those the outlier
+                    rule left out).
+        rejected:   (N,) uint32, bit k set when the outlier rule (``robust``
+                    or ``robust_sigma``) left view k out; 0 without a rule.
         covariance: (N, 3, 3) float64, the first-order covariance of each point
                     (the KCR bound: sigma^2 (sum_k A_k^T A_k)^-1 over its views,
                     A_k the 2 x 3 Jacobian of view k's pixel projection), in
@@ -64,6 +67,7 @@ class TriangulationResult:
     covariance: np.ndarray | None = field(default=None, repr=False)
     sigma_px: np.ndarray | None = field(default=None, repr=False)
     sigma_estimated: bool = False
+    rejected: np.ndarray = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.points)
@@ -98,6 +102,10 @@ def triangulate(
     threads: int | None = None,
     covariance: bool = False,
     sigma: float | None = None,
+    robust: float | None = None,
+    robust_sigma: float | None = None,
+    confidence: float | None = None,
+    max_rejected: int | None = None,
 ) -> TriangulationResult:
     """Triangulate N points, each seen in two or more of V views.
 
@@ -132,6 +140,21 @@ def triangulate(
         covariance: also compute each point's covariance (``result.covariance``).
         sigma:   the pixel noise for it (standard deviation of each coordinate);
                  None: estimated for each point from its own residual.
+        robust:  an outlier rule, in pixels: a view is an inlier when its own
+                 reprojection error is at most this.  A point that fails is
+                 answered from the largest set of its views that passes
+                 (least error among sets of one size), each set solved to its
+                 global minimum; ``result.rejected`` names the views left out
+                 and the status is ``Status.VIEWS_LEFT_OUT``, or
+                 ``Status.NO_INLIERS`` when no set of two views passes.
+        robust_sigma: the same rule as a chi-square test: a set of n views
+                 passes when err_px2 / robust_sigma^2 is at most the
+                 ``confidence`` quantile of chi^2 with 2n - 3 degrees of
+                 freedom.  At most one of robust and robust_sigma.
+        confidence: for robust_sigma, in (0, 1); None: the core's 0.999.
+        max_rejected: the most views a point may lose (the cost of a failing
+                 n-view point is up to sum C(n, r), r <= max_rejected, solves);
+                 None: the core's 2.
 
     Returns:
         ``TriangulationResult`` with points (N, 3), err_px2 (N,), status (N,),
@@ -171,8 +194,18 @@ def triangulate(
         x[:, k, :] = v
     if not isinstance(covariance, (bool, np.bool_)):
         raise TypeError(f"covariance must be True or False, got {type(covariance).__name__}")
+    if robust is not None and robust_sigma is not None:
+        raise ValueError("give one of robust and robust_sigma, not both")
+    rule = None
+    if robust is not None:
+        rule = (_ROBUST_PX, _real(robust, "robust"))
+    elif robust_sigma is not None:
+        rule = (_ROBUST_CHI2, _real(robust_sigma, "robust_sigma"))
+    elif confidence is not None or max_rejected is not None:
+        raise ValueError("confidence and max_rejected need robust or robust_sigma")
     return run(P, x, method, f0, solver, max_iterations, tol, threads,
-               covariance=bool(covariance), sigma=sigma)
+               covariance=bool(covariance), sigma=sigma, rule=rule,
+               confidence=confidence, max_rejected=max_rejected)
 
 
 def _enum(value, table, name):
@@ -195,8 +228,13 @@ def _whole(value, name):
     return int(value)
 
 
+# The core's optri_robust_t.
+_ROBUST_OFF, _ROBUST_PX, _ROBUST_CHI2 = 0, 1, 2
+
+
 def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=None,
-        names=None, covariance=False, sigma=None):
+        names=None, covariance=False, sigma=None, rule=None, confidence=None,
+        max_rejected=None):
     """Call the C layer on checked arrays: P (V, 3, 4), x (N, V, 2) float64.
 
     The ranges of the options are checked by the core; this maps our names
@@ -219,8 +257,13 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         fallback=True,
         covariance=covariance,
         sigma=0.0 if sigma is None else _positive_sigma(sigma),
+        robust=_ROBUST_OFF if rule is None else rule[0],
+        robust_px=0.0 if rule is None else rule[1],
+        confidence=d["confidence"] if confidence is None else _real(confidence, "confidence"),
+        max_rejected=d["max_rejected"] if max_rejected is None else _whole(max_rejected,
+                                                                           "max_rejected"),
     )
-    X, Xh, err, status, iters, corr, used, views, cov, sig = out
+    X, Xh, err, status, iters, corr, used, views, cov, sig, rejected = out
     return TriangulationResult(
         points=X,
         points_h=Xh,
@@ -233,6 +276,7 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         covariance=cov,
         sigma_px=sig,
         sigma_estimated=covariance and sigma is None,
+        rejected=rejected,
     )
 
 
