@@ -246,6 +246,17 @@ void writePoints(const cv::Mat_<double> &xy, const Points &like, cv::OutputArray
     typed.copyTo(out.getMat());
 }
 
+void writeInts(const std::vector<int> &v, cv::OutputArray out)
+{
+    const int n = static_cast<int>(v.size());
+    if (out.needed()) {
+        out.create(1, n, CV_32S);
+        if (n > 0) {
+            cv::Mat(1, n, CV_32S, const_cast<int *>(v.data())).copyTo(out.getMat());
+        }
+    }
+}
+
 void writeReports(const std::vector<double> &err, const std::vector<int> &status,
                   const std::vector<int> &iters, cv::OutputArray errors, cv::OutputArray statuses,
                   cv::OutputArray iterations)
@@ -257,18 +268,8 @@ void writeReports(const std::vector<double> &err, const std::vector<int> &status
             cv::Mat(1, n, CV_64F, const_cast<double *>(err.data())).copyTo(errors.getMat());
         }
     }
-    if (statuses.needed()) {
-        statuses.create(1, n, CV_32S);
-        if (n > 0) {
-            cv::Mat(1, n, CV_32S, const_cast<int *>(status.data())).copyTo(statuses.getMat());
-        }
-    }
-    if (iterations.needed()) {
-        iterations.create(1, n, CV_32S);
-        if (n > 0) {
-            cv::Mat(1, n, CV_32S, const_cast<int *>(iters.data())).copyTo(iterations.getMat());
-        }
-    }
+    writeInts(status, statuses);
+    writeInts(iters, iterations);
 }
 
 } // namespace detail

@@ -90,6 +90,9 @@ void triangulateAll(const optri_rig_t &rig, const optri_options_t &opt,
 void writePoints(const cv::Mat_<double> &xy, const Points &like, cv::OutputArray out);
 
 /* Write 1xN per-point reports, each only if the caller asked for it. */
+/* A 1 x n CV_32S row of v, when out is needed. */
+void writeInts(const std::vector<int> &v, cv::OutputArray out);
+
 void writeReports(const std::vector<double> &err, const std::vector<int> &status,
                   const std::vector<int> &iters, cv::OutputArray errors, cv::OutputArray statuses,
                   cv::OutputArray iterations);

@@ -16,6 +16,10 @@ static_assert(static_cast<int>(Solver::Paper) == OPTRI_SOLVER_PAPER &&
                   static_cast<int>(Solver::Normal) == OPTRI_SOLVER_NORMAL &&
                   static_cast<int>(Solver::Fast) == OPTRI_SOLVER_FAST,
               "Solver mirrors optri_solver_t");
+static_assert(static_cast<int>(Robust::Off) == OPTRI_ROBUST_OFF &&
+                  static_cast<int>(Robust::Px) == OPTRI_ROBUST_PX &&
+                  static_cast<int>(Robust::Chi2) == OPTRI_ROBUST_CHI2,
+              "Robust mirrors optri_robust_t");
 
 TriangulationOptions::TriangulationOptions()
 {
@@ -26,6 +30,10 @@ TriangulationOptions::TriangulationOptions()
     tol = d.tol;
     f0 = OPTRI_DEFAULT_F0;
     threads = d.n_threads;
+    robust = static_cast<Robust>(d.robust);
+    robustPx = d.robust_px;
+    confidence = d.confidence;
+    maxRejected = d.max_rejected;
 }
 
 std::string statusName(int status)
@@ -44,6 +52,10 @@ optri_options_t coreOptions(const TriangulationOptions &options, const char *fn)
     o.max_iterations = options.maxIterations;
     o.tol = options.tol;
     o.n_threads = options.threads;
+    o.robust = static_cast<optri_robust_t>(options.robust);
+    o.robust_px = options.robustPx;
+    o.confidence = options.confidence;
+    o.max_rejected = options.maxRejected;
     // The core's check and rule; only the spelling of the field is ours.
     const optri_option_t bad = optri_options_check(&o);
     if (bad != OPTRI_OPTION_NONE) {
@@ -64,6 +76,18 @@ optri_options_t coreOptions(const TriangulationOptions &options, const char *fn)
             break;
         case OPTRI_OPTION_N_THREADS:
             s << "threads " << optri_option_rule(bad) << " (got " << o.n_threads;
+            break;
+        case OPTRI_OPTION_ROBUST:
+            s << "robust " << optri_option_rule(bad) << " (got " << static_cast<int>(o.robust);
+            break;
+        case OPTRI_OPTION_ROBUST_PX:
+            s << "robustPx " << optri_option_rule(bad) << " (got " << o.robust_px;
+            break;
+        case OPTRI_OPTION_CONFIDENCE:
+            s << "confidence " << optri_option_rule(bad) << " (got " << o.confidence;
+            break;
+        case OPTRI_OPTION_MAX_REJECTED:
+            s << "maxRejected " << optri_option_rule(bad) << " (got " << o.max_rejected;
             break;
         default:
             s << optri_option_name(bad) << " " << optri_option_rule(bad) << " (got ?";

@@ -22,13 +22,17 @@ struct Reports {
     std::vector<double> err;
     std::vector<int> status;
     std::vector<int> iters;
+    std::vector<int> views;    // bit masks, as CV_32S
+    std::vector<int> rejected;
 
-    explicit Reports(int n) : err(n), status(n), iters(n) {}
+    explicit Reports(int n) : err(n), status(n), iters(n), views(n), rejected(n) {}
     void take(int i, const optri_result_t &r)
     {
         err[i] = r.err_px2;
         status[i] = static_cast<int>(r.status);
         iters[i] = r.iterations;
+        views[i] = static_cast<int>(r.views);
+        rejected[i] = static_cast<int>(r.rejected);
     }
 };
 
@@ -135,7 +139,8 @@ void twoView(cv::InputArray projMatr1, cv::InputArray projMatr2, cv::InputArray 
 
 void nView(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
            cv::OutputArray points3d, const TriangulationOptions &options, cv::OutputArray errors,
-           cv::OutputArray statuses, cv::OutputArray iterations)
+           cv::OutputArray statuses, cv::OutputArray iterations, cv::OutputArray used,
+           cv::OutputArray rejected)
 {
     if (!isListOfArrays(points2d)) {
         CV_Error(cv::Error::StsBadArg, std::string(kFn) +
@@ -182,6 +187,8 @@ void nView(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_ma
         X.copyTo(points3d);
     }
     detail::writeReports(rep.err, rep.status, rep.iters, errors, statuses, iterations);
+    detail::writeInts(rep.views, used);
+    detail::writeInts(rep.rejected, rejected);
 }
 
 } // namespace
@@ -207,14 +214,16 @@ void triangulatePoints(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays p
                        cv::OutputArray points3d)
 {
     nView(points2d, projection_matrices, points3d, TriangulationOptions(), cv::noArray(),
-          cv::noArray(), cv::noArray());
+          cv::noArray(), cv::noArray(), cv::noArray(), cv::noArray());
 }
 
 void triangulatePoints(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
                        cv::OutputArray points3d, const TriangulationOptions &options,
-                       cv::OutputArray errors, cv::OutputArray statuses, cv::OutputArray iterations)
+                       cv::OutputArray errors, cv::OutputArray statuses, cv::OutputArray iterations,
+                       cv::OutputArray views, cv::OutputArray rejected)
 {
-    nView(points2d, projection_matrices, points3d, options, errors, statuses, iterations);
+    nView(points2d, projection_matrices, points3d, options, errors, statuses, iterations, views,
+          rejected);
 }
 
 } // namespace optri

@@ -77,6 +77,17 @@ enum class Solver {
  * (optri_options_default(), OPTRI_DEFAULT_F0), and so is the range check
  * (optri_options_check(), optri_f0_check()): a value out of range throws
  * StsOutOfRange naming the field and the core's rule. */
+/* The outlier rule of robust tracks (optri_robust_t; lib/doc/math.md,
+ * "Robust tracks"). */
+enum class Robust {
+    Off = OPTRI_ROBUST_OFF, /* every view is used (the default)                */
+    Px = OPTRI_ROBUST_PX,   /* a view is an inlier when its own reprojection
+                               error is at most robustPx pixels               */
+    Chi2 = OPTRI_ROBUST_CHI2 /* a set of n views passes when err / robustPx^2
+                                is at most the `confidence` quantile of chi^2
+                                with 2n - 3 degrees of freedom                */
+};
+
 struct OPTRI_OPENCV_API TriangulationOptions {
     Method method;
     Solver solver;
@@ -86,6 +97,13 @@ struct OPTRI_OPENCV_API TriangulationOptions {
                           depend on it, it only conditions the arithmetic */
     int threads;       /* worker threads, 0 .. OPTRI_MAX_THREADS; 0 means one
                           per CPU; the results do not depend on it        */
+    /* A point that fails the rule is answered from the largest set of its
+     * views that passes (least error among equals): status
+     * OPTRI_VIEWS_LEFT_OUT, or OPTRI_NO_INLIERS when no two views pass. */
+    Robust robust;     /* default Robust::Off                             */
+    double robustPx;   /* the threshold (Px) or sigma (Chi2), pixels, > 0  */
+    double confidence; /* Chi2: in (0, 1), default 0.999                  */
+    int maxRejected;   /* the most views a point may lose, default 2       */
 
     TriangulationOptions();
 };
@@ -170,13 +188,16 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArrayOfArrays points2d,
  * options overload (errors summed over all views).  Method::Optimal on a view
  * count the core does not serve (a build with a smaller OPTRI_MAX_VIEWS than
  * the optimal method's, optri_method_max_views()) falls back to
- * Method::Linear; the iteration count 0 then shows it.
+ * Method::Linear; the iteration count 0 then shows it.  views and rejected
+ * (1 x N CV_32S) are the bit masks (bit k: view k) of the views each point
+ * used and of those options.robust left out (0 without a rule).
  */
 OPTRI_OPENCV_API void
 triangulatePoints(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
                   cv::OutputArray points3d, const TriangulationOptions &options,
                   cv::OutputArray errors = cv::noArray(), cv::OutputArray statuses = cv::noArray(),
-                  cv::OutputArray iterations = cv::noArray());
+                  cv::OutputArray iterations = cv::noArray(), cv::OutputArray views = cv::noArray(),
+                  cv::OutputArray rejected = cv::noArray());
 
 /*
  * Optimal correction of matches for a fundamental matrix, with the contract
