@@ -125,7 +125,12 @@ optri_status_t optri_point_robust(const optri_rig_t *rig, const optri_options_t 
     const optri_status_t st = optri_point_triangulate(rig, opt, support, x_pix, mask, pt, corr);
     if (st < 0)
         return st;
-    if (optri_robust_passes(opt, nv, x_pix, pt->views, (const double(*)[2])corr, pt->err_px2)) {
+    /* A point behind some cameras passes only if no subset does better: in
+     * forward motion a wrong view can drag the optimum through a camera's
+     * principal plane at an E that noise could explain. */
+    const int passes =
+        optri_robust_passes(opt, nv, x_pix, pt->views, (const double(*)[2])corr, pt->err_px2);
+    if (passes && st != OPTRI_BEHIND_CAMERA) {
         pt->status = optri_robust_status(st, OPTRI_INLIERS_ALL);
         return pt->status;
     }
@@ -143,6 +148,6 @@ optri_status_t optri_point_robust(const optri_rig_t *rig, const optri_options_t 
                 memcpy(x_corr, best_corr, (size_t)nv * sizeof best_corr[0]);
             return pt->status;
         }
-    pt->status = optri_robust_status(st, OPTRI_INLIERS_NONE);
+    pt->status = optri_robust_status(st, passes ? OPTRI_INLIERS_ALL : OPTRI_INLIERS_NONE);
     return pt->status;
 }

@@ -37,12 +37,15 @@ int optri_robust_passes(const optri_options_t *opt, int n_views, const double x_
 /*
  * One point under the outlier rule: optri_point_triangulate() with the same
  * arguments and contract, when opt->robust is OPTRI_ROBUST_OFF or the point
- * of all its views passes.  Otherwise the views are dropped r = 1 ..
+ * of all its views passes and is not OPTRI_BEHIND_CAMERA (a wrong view in
+ * forward motion can pull the optimum behind a camera at an E that passes).
+ * Otherwise the views are dropped r = 1 ..
  * min(opt->max_rejected, n - 2) at a time: every set of n - r views is
  * solved by optri_point_triangulate(), and the first r at which a set's
  * point is OPTRI_OK and passes answers, with the least err_px2 among them
  * (the first enumerated on an exact tie).  pt->rejected names the views
- * left out, the status is optri_robust_status()'s.  At most
+ * left out, the status is optri_robust_status()'s; when no set passes, a
+ * point of all the views that passed keeps its own status.  At most
  * 1 + sum_{r=1..max_rejected} C(n, r) solves.
  */
 optri_status_t optri_point_robust(const optri_rig_t *rig, const optri_options_t *opt,

@@ -65,6 +65,8 @@ Verdict rule(const optri_options_t &o, const optri_result_t &r, const Points2 &x
 
 struct Oracle {
     bool found = false;  // a passing set of >= 2 views
+    bool full_passed = false; // the point of all views passed the rule (but is behind a camera)
+    optri_status_t full_status = OPTRI_OK;
     uint32_t views = 0;  // its views
     double E = NAN;      // its error
     bool unsure = false; // a verdict near a threshold, or a tie in E
@@ -100,9 +102,14 @@ Oracle oracle(const Config &c, const optri_options_t &robust)
             const optri_rig_t rig = make_rig(P, OPTRI_DEFAULT_F0, &st);
             const optri_result_t res = triangulate(rig, plain, x);
             const Verdict v = rule(robust, res, x);
-            // The point of all the views answers whatever its status; a
-            // subset must be OPTRI_OK.
-            const bool ok = r == 0 || res.status == OPTRI_OK;
+            // The point of all the views answers unless it is behind a
+            // camera; a subset must be OPTRI_OK.
+            if (r == 0) {
+                best.full_passed = v.pass;
+                best.full_status = res.status;
+                best.unsure = best.unsure || v.near;
+            }
+            const bool ok = r == 0 ? res.status != OPTRI_BEHIND_CAMERA : res.status == OPTRI_OK;
             if (!ok)
                 continue;
             best.unsure = best.unsure || v.near;
@@ -177,8 +184,12 @@ bool agrees_with_oracle(const Config &c, const optri_options_t &o, const optri_r
     }
     const uint32_t all = (1u << c.P.size()) - 1;
     if (!want.found) {
-        ck_assert_msg(r.status == OPTRI_NO_INLIERS || r.status == OPTRI_DEGENERATE,
-                      "%s: no passing set, status %s", what, optri_status_str(r.status));
+        if (want.full_passed)
+            ck_assert_msg(r.status == want.full_status, "%s: status %s, the oracle's %s", what,
+                          optri_status_str(r.status), optri_status_str(want.full_status));
+        else
+            ck_assert_msg(r.status == OPTRI_NO_INLIERS || r.status == OPTRI_DEGENERATE,
+                          "%s: no passing set, status %s", what, optri_status_str(r.status));
         ck_assert_msg(r.views == all && r.rejected == 0, "%s: views %#x rejected %#x", what,
                       r.views, r.rejected);
         return true;
