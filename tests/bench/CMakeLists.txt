@@ -15,6 +15,7 @@ add_executable(optri_bench
   report.cpp
   synthetic_bench.cpp
   nview_bench.cpp
+  robust_bench.cpp
   house_bench.cpp)
 set_target_properties(optri_bench PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
   CXX_EXTENSIONS OFF)

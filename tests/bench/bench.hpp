@@ -31,6 +31,10 @@ int run_synthetic(const Options &o);
  * targets that failed. */
 int run_nview(const Options &o);
 
+/* Runs and prints the robust-track part (issue 17): detection per outlier
+ * size and N, false rejections, cost against the call without a rule. */
+int run_robust(const Options &o);
+
 /* Runs and prints the Model House part; false (after a message) if the
  * data cannot be read. */
 bool run_house(const Options &o);

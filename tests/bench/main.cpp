@@ -54,7 +54,7 @@ void usage(const Options &d)
         "                    (default %zu; a subset of the same points)\n"
         "  --nview-points M  points of each N-view row (default %zu; forward motion: at most\n"
         "                    1000)\n"
-        "  --only PART       run one part: synthetic (2 and 3 views), nview or house\n"
+        "  --only PART       run one part: synthetic (2 and 3 views), nview, robust or house\n"
         "  --house DIR       Model House directory (default: $OPTRI_HOUSE_DIR, else the\n"
         "                    build's %s)\n"
         "  --no-house        skip the Model House part\n"
@@ -128,6 +128,7 @@ int parse(int argc, char **argv, Options &o)
         } else if (a == "--only" && has_value &&
                    (std::strcmp(argv[i + 1], "synthetic") == 0 ||
                     std::strcmp(argv[i + 1], "nview") == 0 ||
+                    std::strcmp(argv[i + 1], "robust") == 0 ||
                     std::strcmp(argv[i + 1], "house") == 0)) {
             o.only = argv[++i];
         } else if (a == "--reps" && has_value && parse_count(argv[i + 1], 1000, v)) {
@@ -198,6 +199,9 @@ int main(int argc, char **argv)
         }
         if (o.only.empty() || o.only == "nview") {
             failed += optri_bench::run_nview(o);
+        }
+        if (o.only.empty() || o.only == "robust") {
+            failed += optri_bench::run_robust(o);
         }
         if ((o.only.empty() || o.only == "house") && !o.house_dir.empty()) {
             optri_bench::run_house(o);
