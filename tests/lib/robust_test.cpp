@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 
 #include "camera.h"
+#include "house.h"
 #include "optri/optri.h"
 #include "optri_calls.h"
 #include "random.h"
@@ -521,6 +522,73 @@ START_TEST(the_batch_forms_give_the_single_answer)
 }
 END_TEST
 
+/* The Model House (real Harris corners, median residual 0.26 px) with one
+ * wrong match injected per track of four views or more: one view's
+ * observation swapped with another track's corner in that view, 20 px away
+ * at least.  The swapped view must be among those rejected, and the answer
+ * is the core's for the same track with the rejected views missing. */
+START_TEST(house_tracks_with_a_swapped_match_lose_that_view)
+{
+    House h;
+    try {
+        h = load_house(OPTRI_HOUSE_DIR);
+    } catch (const std::exception &e) {
+        ck_abort_msg("cannot load the Model House from %s: %s", OPTRI_HOUSE_DIR, e.what());
+    }
+    const int V = static_cast<int>(h.P.size());
+    if (V > OPTRI_MAX_VIEWS)
+        return;
+    optri_status_t st;
+    const optri_rig_t rig = make_rig(h.P, OPTRI_DEFAULT_F0, &st);
+    const optri_options_t o = px_rule(3.0, 2);
+    Rng rng(17010);
+    int tracks = 0, found = 0, clean_rejects = 0;
+    for (size_t t = 0; t < h.tracks.size(); ++t) {
+        const std::vector<int> obs = h.observed_views(t);
+        if (obs.size() < 4)
+            continue;
+        double x[OPTRI_MAX_VIEWS][2];
+        for (int k = 0; k < V; ++k) {
+            const int c = h.tracks[t][k];
+            x[k][0] = c < 0 ? NAN : h.corners[k][c](0);
+            x[k][1] = c < 0 ? NAN : h.corners[k][c](1);
+        }
+        optri_result_t r0;
+        optri_rig_triangulate(&rig, &o, x, &r0);
+        clean_rejects += r0.rejected != 0;
+        // Swap one view's corner for another track's, far enough to be wrong.
+        const int k = obs[rng.integer(0, static_cast<int>(obs.size()) - 1)];
+        int other = -1;
+        for (int tries = 0; tries < 100 && other < 0; ++tries) {
+            const int c = rng.integer(0, static_cast<int>(h.corners[k].size()) - 1);
+            if ((h.corners[k][c] - Eigen::Vector2d(x[k][0], x[k][1])).norm() >= 20.0)
+                other = c;
+        }
+        x[k][0] = h.corners[k][other](0), x[k][1] = h.corners[k][other](1);
+        optri_result_t r;
+        optri_rig_triangulate(&rig, &o, x, &r);
+        ++tracks;
+        if (!(r.status == OPTRI_VIEWS_LEFT_OUT && (r.rejected >> k & 1u)))
+            continue;
+        ++found;
+        double y[OPTRI_MAX_VIEWS][2];
+        for (int m = 0; m < V; ++m)
+            y[m][0] = (r.rejected >> m & 1u) ? NAN : x[m][0],
+            y[m][1] = (r.rejected >> m & 1u) ? NAN : x[m][1];
+        optri_options_t plain = o;
+        plain.robust = OPTRI_ROBUST_OFF;
+        optri_result_t s;
+        optri_rig_triangulate(&rig, &plain, y, &s);
+        ck_assert_msg(s.err_px2 == r.err_px2 && s.X_world[0] == r.X_world[0] && s.views == r.views,
+                      "track %zu: not the answer of the views kept", t);
+    }
+    ck_assert_msg(found >= tracks * 95 / 100, "found %d of %d", found, tracks);
+    std::printf("Model House, one swapped match per track of >= 4 views, 3 px rule: found %d of "
+                "%d; tracks with a view rejected before the swap: %d\n",
+                found, tracks, clean_rejects);
+}
+END_TEST
+
 int main()
 {
     Suite *s = suite_create("robust");
@@ -536,6 +604,7 @@ int main()
     tcase_add_test(tc, up_to_sixteen_views_every_wrong_view_is_named);
     tcase_add_test(tc, no_passing_set_is_flagged_never_a_silent_ok);
     tcase_add_test(tc, the_batch_forms_give_the_single_answer);
+    tcase_add_test(tc, house_tracks_with_a_swapped_match_lose_that_view);
     suite_add_tcase(s, tc);
     return optri_test::run_suite(s);
 }
