@@ -49,10 +49,16 @@ int optri_robust_passes(const optri_options_t *opt, int n_views, const double x_
                         uint32_t views, const double x_corr[][2], double err_px2)
 {
     if (opt->robust == OPTRI_ROBUST_CHI2) {
-        const double s = opt->robust_px;
+        const double s = opt->robust_px, x = err_px2 / (s * s);
+        const int dof = 2 * popcount32(views) - 3;
+        /* Most inliers pass without the tail: P(chi^2_k <= k) is at most
+         * 0.683 (k = 1, falling towards 1/2), so at or below its mean k a
+         * point passes any confidence >= 0.7.  Exact, and it spares the
+         * exp and erfc of about two points in three. */
+        if (x <= dof && opt->confidence >= 0.7)
+            return 1;
         /* Written so that NaN fails. */
-        return optri_chi2_tail(2 * popcount32(views) - 3, err_px2 / (s * s)) >=
-               1.0 - opt->confidence;
+        return optri_chi2_tail(dof, x) >= 1.0 - opt->confidence;
     }
     const double t2 = opt->robust_px * opt->robust_px;
     for (int k = 0; k < n_views; ++k) {

@@ -226,6 +226,10 @@ START_TEST(the_chi2_tail_meets_the_published_quantiles)
     ck_assert(close(optri_chi2_tail(1, 1.0), std::erfc(std::sqrt(0.5)), 1e-15));
     ck_assert(optri_chi2_tail(3, 0.0) == 1.0 && optri_chi2_tail(3, INFINITY) == 0.0);
     ck_assert(std::isnan(optri_chi2_tail(3, NAN)));
+    // The shortcut of the rule: at its mean k, chi^2_k's tail is above 0.3
+    // for every k the rule can meet.
+    for (int dof = 1; dof <= 2 * OPTRI_MAX_VIEWS - 3; dof += 2)
+        ck_assert_msg(optri_chi2_tail(dof, dof) > 0.3, "dof %d", dof);
 }
 END_TEST
 
