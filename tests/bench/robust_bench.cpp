@@ -7,9 +7,9 @@
  * assertions are tests/lib/robust_test.cpp's.
  */
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <vector>
 
 #include "bench.hpp"
@@ -79,22 +79,46 @@ optri_options_t rule(double sigma)
     return o;
 }
 
-/* Seconds per point of the batch call, median of reps. */
-double time_per_point(const Set &s, const optri_options_t &o, int reps,
-                      std::vector<optri_result_t> &res)
+/* The calling thread's CPU seconds: on a shared machine, wall time counts
+ * the other builds' turns too. */
+double cpu_now()
 {
-    std::vector<double> t;
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double median(std::vector<double> v)
+{
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+struct Pair {
+    double off, on, ratio; // CPU seconds per point, medians; median of the per-rep ratios
+};
+
+/* The batch call without and with the rule on the same points, the two
+ * interleaved rep by rep after a warm-up of each; res keeps the rule's. */
+Pair time_pair(const Set &s, const optri_options_t &on, int reps, std::vector<optri_result_t> &res)
+{
+    const optri_options_t off = optri_options_default();
+    const double(*x)[2] = reinterpret_cast<const double(*)[2]>(s.x.data());
+    std::vector<double> t_off, t_on, ratio;
     for (int r = 0; r <= reps; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        optri_rig_triangulate_batch(&s.rig, &o, s.n,
-                                    reinterpret_cast<const double(*)[2]>(s.x.data()), res.data());
-        const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-                              .count();
-        if (r > 0) // the first is the warm-up
-            t.push_back(dt / static_cast<double>(s.n));
+        double t0 = cpu_now();
+        optri_rig_triangulate_batch(&s.rig, &off, s.n, x, res.data());
+        const double a = cpu_now() - t0;
+        t0 = cpu_now();
+        optri_rig_triangulate_batch(&s.rig, &on, s.n, x, res.data());
+        const double b = cpu_now() - t0;
+        if (r == 0)
+            continue; // the warm-up
+        t_off.push_back(a / static_cast<double>(s.n));
+        t_on.push_back(b / static_cast<double>(s.n));
+        ratio.push_back(b / a);
     }
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
+    return Pair{median(t_off), median(t_on), median(ratio)};
 }
 
 } // namespace
@@ -140,8 +164,9 @@ int run_robust(const Options &o)
             std::printf("\n");
         }
 
-    std::printf("\nFalse rejections (no outlier, true sigma) and time per point, median of %d "
-                "reps, against today's call (no rule) on the same points\n\n",
+    std::printf("\nFalse rejections (no outlier, true sigma) and CPU time per point, medians of "
+                "%d interleaved reps, against today's call (no rule) on the same points "
+                "(ratio: the median of the per-rep ratios)\n\n",
                 o.reps);
     std::printf("| N | false rejections | no rule, us | rule, no outlier, us | ratio | "
                 "rule, one wrong view 50 px, us | ratio |\n|---|---|---|---|---|---|---|\n");
@@ -150,19 +175,17 @@ int run_robust(const Options &o)
             continue;
         const Set clean = make_set(rng, N, n * 4, 0, 0.0, sigma, Family::generic);
         std::vector<optri_result_t> r4(clean.n);
-        const optri_options_t ro = rule(sigma), off = optri_options_default();
-        const double t_off = time_per_point(clean, off, o.reps, r4);
-        const double t_on = time_per_point(clean, ro, o.reps, r4);
+        const optri_options_t ro = rule(sigma);
+        const Pair c = time_pair(clean, ro, o.reps, r4);
         size_t rejected = 0;
         for (const optri_result_t &r : r4)
             rejected += r.status == OPTRI_VIEWS_LEFT_OUT || r.status == OPTRI_NO_INLIERS;
         const Set bad = make_set(rng, N, n, 1, 50.0, sigma, Family::generic);
         std::vector<optri_result_t> rb(bad.n);
-        const double t_bad_off = time_per_point(bad, off, o.reps, rb);
-        const double t_bad = time_per_point(bad, ro, o.reps, rb);
+        const Pair b = time_pair(bad, ro, o.reps, rb);
         std::printf("| %d | %.2f %% (%zu of %zu) | %.2f | %.2f | %.3f | %.1f | %.1f |\n", N,
                     100.0 * static_cast<double>(rejected) / clean.n, rejected, clean.n,
-                    1e6 * t_off, 1e6 * t_on, t_on / t_off, 1e6 * t_bad, t_bad / t_bad_off);
+                    1e6 * c.off, 1e6 * c.on, c.ratio, 1e6 * b.on, b.ratio);
     }
     return 0;
 }
