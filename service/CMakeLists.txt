@@ -66,6 +66,9 @@ if(OPTRI_BUILD_DAEMON)
   target_compile_options(optrid_core PRIVATE -Wall -Wextra -Wshadow -Werror)
   target_link_libraries(optrid_core PUBLIC optri::optri optri::lcmtypes opencv_core
     opencv_calib3d PkgConfig::GLIB Threads::Threads)
+  # The C++ types' headers: wire.cpp takes the fingerprints from their public
+  # getHash() (it decodes nothing with them; see wire.hpp).
+  target_link_libraries(optrid_core PRIVATE optri_lcmtypes_cpp)
 
   add_executable(optrid optrid/main.cpp)
   set_target_properties(optrid PROPERTIES

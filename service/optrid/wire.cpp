@@ -6,39 +6,40 @@
 #include <cstdio>
 #include <cstring>
 
-#include "optri_daemon_status_t.h"
-#include "optri_keypoint_tracks_t.h"
-#include "optri_keypoint_triplets_t.h"
-#include "optri_points3d_t.h"
-#include "optri_rig_calibration_t.h"
-#include "optri_track_points_t.h"
+/* The C++ types, for their public getHash() only: decoding is done here. */
+#include "optri/daemon_status_t.hpp"
+#include "optri/keypoint_tracks_t.hpp"
+#include "optri/keypoint_triplets_t.hpp"
+#include "optri/points3d_t.hpp"
+#include "optri/rig_calibration_t.hpp"
+#include "optri/track_points_t.hpp"
 
 namespace optrid
 {
 
 int64_t fingerprint_keypoint_triplets()
 {
-    return __optri_keypoint_triplets_t_get_hash();
+    return optri::keypoint_triplets_t::getHash();
 }
 int64_t fingerprint_points3d()
 {
-    return __optri_points3d_t_get_hash();
+    return optri::points3d_t::getHash();
 }
 int64_t fingerprint_rig_calibration()
 {
-    return __optri_rig_calibration_t_get_hash();
+    return optri::rig_calibration_t::getHash();
 }
 int64_t fingerprint_daemon_status()
 {
-    return __optri_daemon_status_t_get_hash();
+    return optri::daemon_status_t::getHash();
 }
 int64_t fingerprint_keypoint_tracks()
 {
-    return __optri_keypoint_tracks_t_get_hash();
+    return optri::keypoint_tracks_t::getHash();
 }
 int64_t fingerprint_track_points()
 {
-    return __optri_track_points_t_get_hash();
+    return optri::track_points_t::getHash();
 }
 
 namespace
@@ -81,6 +82,22 @@ std::string name_fingerprint(int64_t fp)
     if (fp == fingerprint_track_points())
         return "optri.track_points_t";
     return "fingerprint " + describe_fingerprint(fp);
+}
+
+/* The check every parser starts with: the message holds a fingerprint and
+ * it is `want`'s.  False with *detail otherwise. */
+bool expect_type(const uint8_t *data, size_t size, int64_t want, std::string *detail)
+{
+    int64_t fp;
+    if (!wire_fingerprint(data, size, &fp)) {
+        *detail = "message of " + std::to_string(size) + " bytes is too short for an LCM message";
+        return false;
+    }
+    if (fp != want) {
+        *detail = "not an " + name_fingerprint(want) + " (" + name_fingerprint(fp) + ")";
+        return false;
+    }
+    return true;
 }
 
 } // namespace
@@ -194,12 +211,12 @@ const uint8_t *WireReader::skip(size_t n)
 
 int64_t TripletsView::point_id_at(size_t i) const
 {
-    return (int64_t)load_be64(point_id + 8 * i);
+    return (int64_t)load_be64(point_id + layout::kTripletPointId * i);
 }
 
 void TripletsView::uv_at(size_t i, double x[3][2]) const
 {
-    const uint8_t *p = uv + 24 * i;
+    const uint8_t *p = uv + layout::kTripletUv * i;
     for (int k = 0; k < 3; ++k)
         for (int c = 0; c < 2; ++c, p += 4) {
             uint32_t bits = load_be32(p);
@@ -245,15 +262,8 @@ ParseResult parse_triplets(const uint8_t *data, size_t size, int64_t max_points,
 {
     *view = TripletsView();
     *header = HeaderState::none;
-    int64_t fp;
-    if (!wire_fingerprint(data, size, &fp)) {
-        *detail = "message of " + std::to_string(size) + " bytes is too short for an LCM message";
+    if (!expect_type(data, size, fingerprint_keypoint_triplets(), detail))
         return ParseResult::malformed;
-    }
-    if (fp != fingerprint_keypoint_triplets()) {
-        *detail = "not an optri.keypoint_triplets_t (" + name_fingerprint(fp) + ")";
-        return ParseResult::malformed;
-    }
     WireReader r(data + 8, size - 8);
     TripletsView v;
     r.i64(&v.utime);
@@ -268,28 +278,28 @@ ParseResult parse_triplets(const uint8_t *data, size_t size, int64_t max_points,
     }
     *view = v;
     *header = HeaderState::decoded;
-    /* 8 bytes of point_id and 6 floats of uv per point. */
-    ParseResult pr = check_arrays(v.num_points, max_points, 8 + 24, r.remaining(), "", detail);
+    ParseResult pr =
+        check_arrays(v.num_points, max_points, layout::kTripletPerPoint, r.remaining(), "", detail);
     if (pr != ParseResult::ok)
         return pr;
-    view->point_id = r.skip((size_t)v.num_points * 8);
-    view->uv = r.skip((size_t)v.num_points * 24);
+    view->point_id = r.skip((size_t)v.num_points * layout::kTripletPointId);
+    view->uv = r.skip((size_t)v.num_points * layout::kTripletUv);
     return ParseResult::ok;
 }
 
 int64_t TracksView::point_id_at(size_t i) const
 {
-    return (int64_t)load_be64(point_id + 8 * i);
+    return (int64_t)load_be64(point_id + layout::kTrackPointId * i);
 }
 
 uint32_t TracksView::mask_at(size_t i) const
 {
-    return load_be32(mask + 4 * i);
+    return load_be32(mask + layout::kTrackMask * i);
 }
 
 void TracksView::uv_at(size_t i, double (*x)[2]) const
 {
-    const uint8_t *p = uv + 8 * (size_t)num_cameras * i;
+    const uint8_t *p = uv + layout::kTrackUvPerCamera * (size_t)num_cameras * i;
     for (int k = 0; k < num_cameras; ++k)
         for (int c = 0; c < 2; ++c, p += 4) {
             uint32_t bits = load_be32(p);
@@ -304,13 +314,8 @@ ParseResult parse_tracks(const uint8_t *data, size_t size, int64_t max_points, i
 {
     *view = TracksView();
     *header = HeaderState::none;
-    int64_t fp = 0;
-    if (!wire_fingerprint(data, size, &fp) || fp != fingerprint_keypoint_tracks()) {
-        *detail = size < 8 ? "message of " + std::to_string(size) +
-                                 " bytes is too short for an LCM message"
-                           : "not an optri.keypoint_tracks_t (" + name_fingerprint(fp) + ")";
+    if (!expect_type(data, size, fingerprint_keypoint_tracks(), detail))
         return ParseResult::malformed;
-    }
     WireReader r(data + 8, size - 8);
     TracksView v;
     r.i64(&v.utime);
@@ -346,34 +351,34 @@ ParseResult parse_tracks(const uint8_t *data, size_t size, int64_t max_points, i
         *detail = "covariance is " + std::to_string(v.covariance) + " (0 or 1)";
         return ParseResult::malformed;
     }
-    /* Per point: an int64 id, an int32 mask and 2 floats per camera. */
-    ParseResult pr =
-        check_arrays(v.num_points, max_points, 8 + 4 + 8 * (size_t)v.num_cameras, r.remaining(),
-                     " with " + std::to_string(v.num_cameras) + " cameras", detail);
+    const size_t uv_per_point = layout::kTrackUvPerCamera * (size_t)v.num_cameras;
+    ParseResult pr = check_arrays(
+        v.num_points, max_points, layout::kTrackPointId + layout::kTrackMask + uv_per_point,
+        r.remaining(), " with " + std::to_string(v.num_cameras) + " cameras", detail);
     if (pr != ParseResult::ok)
         return pr;
-    view->point_id = r.skip((size_t)v.num_points * 8);
-    view->mask = r.skip((size_t)v.num_points * 4);
-    view->uv = r.skip((size_t)v.num_points * 8 * (size_t)v.num_cameras);
+    view->point_id = r.skip((size_t)v.num_points * layout::kTrackPointId);
+    view->mask = r.skip((size_t)v.num_points * layout::kTrackMask);
+    view->uv = r.skip((size_t)v.num_points * uv_per_point);
     return ParseResult::ok;
 }
 
 int64_t Points3dView::point_id_at(size_t i) const
 {
-    return (int64_t)load_be64(point_id + 8 * i);
+    return (int64_t)load_be64(point_id + layout::kPoints3dPointId * i);
 }
 
 void Points3dView::xyz_at(size_t i, double X[3]) const
 {
     for (int c = 0; c < 3; ++c) {
-        uint64_t bits = load_be64(xyz + 24 * i + 8 * (size_t)c);
+        uint64_t bits = load_be64(xyz + layout::kPoints3dXyz * i + 8 * (size_t)c);
         std::memcpy(&X[c], &bits, sizeof X[c]);
     }
 }
 
 float Points3dView::err_px2_at(size_t i) const
 {
-    uint32_t bits = load_be32(err_px2 + 4 * i);
+    uint32_t bits = load_be32(err_px2 + layout::kPoints3dErr * i);
     float f;
     std::memcpy(&f, &bits, sizeof f);
     return f;
@@ -382,12 +387,8 @@ float Points3dView::err_px2_at(size_t i) const
 bool parse_points3d(const uint8_t *data, size_t size, Points3dView *view, std::string *detail)
 {
     *view = Points3dView();
-    int64_t fp = 0;
-    if (!wire_fingerprint(data, size, &fp) || fp != fingerprint_points3d()) {
-        *detail = size < 8 ? "too short for an LCM message"
-                           : "not an optri.points3d_t (" + name_fingerprint(fp) + ")";
+    if (!expect_type(data, size, fingerprint_points3d(), detail))
         return false;
-    }
     WireReader r(data + 8, size - 8);
     Points3dView v;
     r.i64(&v.utime);
@@ -402,16 +403,17 @@ bool parse_points3d(const uint8_t *data, size_t size, Points3dView *view, std::s
         *detail = r.ok() ? "num_points is " + std::to_string(v.num_points) : r.error();
         return false;
     }
-    /* 8 + 24 + 4 + 1 bytes per point, and at least 1 + 4 + 5 + 5 after them. */
+    /* A count the bytes cannot hold is refused before any view is made
+     * from it (the fields after the arrays are checked as they are read). */
     const size_t n = (size_t)v.num_points;
-    if (n > r.remaining() / 37) {
+    if (n > r.remaining() / layout::kPoints3dPerPoint) {
         *detail = "num_points " + std::to_string(n) + " does not fit in the message";
         return false;
     }
-    v.point_id = r.skip(8 * n);
-    v.xyz = r.skip(24 * n);
-    v.err_px2 = r.skip(4 * n);
-    v.status = reinterpret_cast<const int8_t *>(r.skip(n));
+    v.point_id = r.skip(layout::kPoints3dPointId * n);
+    v.xyz = r.skip(layout::kPoints3dXyz * n);
+    v.err_px2 = r.skip(layout::kPoints3dErr * n);
+    v.status = reinterpret_cast<const int8_t *>(r.skip(layout::kPoints3dStatus * n));
     r.i8(&v.message_status);
     r.i32(&v.latency_us);
     r.string(&v.detail);
@@ -432,11 +434,8 @@ bool parse_status_summary(const uint8_t *data, size_t size, size_t max_channels,
                           StatusSummary *out, std::string *detail)
 {
     *out = StatusSummary();
-    int64_t fp = 0;
-    if (!wire_fingerprint(data, size, &fp) || fp != fingerprint_daemon_status()) {
-        *detail = "not an optri.daemon_status_t";
+    if (!expect_type(data, size, fingerprint_daemon_status(), detail))
         return false;
-    }
     WireReader r(data + 8, size - 8);
     int64_t skip64;
     int8_t exiting = 0;
@@ -446,11 +445,10 @@ bool parse_status_summary(const uint8_t *data, size_t size, size_t max_channels,
     r.string(&regex);
     r.i64(&skip64); /* uptime_us */
     r.i8(&exiting);
-    /* received .. ignored (10), points .. points_failed (4) */
-    for (int k = 0; k < 14; ++k)
+    for (int k = 0; k < layout::kStatusCounters; ++k)
         r.i64(&skip64);
     r.i64(&out->interval_us);
-    r.skip(2 * 8 + 6 * 4); /* two rates; latencies, queue and threads */
+    r.skip(layout::kStatusIntervalToChannels);
     int32_t num_channels = 0;
     r.i32(&num_channels);
     if (!r.ok() || num_channels < 0) {
@@ -511,15 +509,8 @@ bool parse_rig_calibration(const uint8_t *data, size_t size, const CalibrationLi
                            RigCalibrationFields *out, std::string *detail)
 {
     *out = RigCalibrationFields();
-    int64_t fp;
-    if (!wire_fingerprint(data, size, &fp)) {
-        *detail = "message of " + std::to_string(size) + " bytes is too short for an LCM message";
+    if (!expect_type(data, size, fingerprint_rig_calibration(), detail))
         return false;
-    }
-    if (fp != fingerprint_rig_calibration()) {
-        *detail = "not an optri.rig_calibration_t (" + name_fingerprint(fp) + ")";
-        return false;
-    }
     WireReader r(data + 8, size - 8);
     std::string_view rig;
     int32_t n_cameras = 0;
@@ -537,10 +528,8 @@ bool parse_rig_calibration(const uint8_t *data, size_t size, const CalibrationLi
                   std::to_string(limits.max_cameras) + ")";
         return false;
     }
-    /* The smallest camera_t is 4 + 1 + 4 + 4 + 72 + 4 + 72 + 24 bytes: a
-     * count the bytes cannot hold is refused before reserving for it. */
-    const size_t min_camera = 185;
-    if ((size_t)n_cameras > r.remaining() / min_camera) {
+    /* A count the bytes cannot hold is refused before reserving for it. */
+    if ((size_t)n_cameras > r.remaining() / layout::kMinCamera) {
         *detail = "num_cameras " + std::to_string(n_cameras) + " cannot fit in the " +
                   std::to_string(r.remaining()) + " bytes left";
         return false;

@@ -34,6 +34,51 @@ int64_t fingerprint_daemon_status();
 int64_t fingerprint_keypoint_tracks();
 int64_t fingerprint_track_points();
 
+/*
+ * Layout sizes, in bytes, derived from the field lists of lcmtypes/.
+ * LCM encodes int8, int32, int64, float and double in 1, 4, 8, 4 and 8
+ * bytes, a string as an int32 length, its bytes and a NUL (5 bytes when
+ * empty), and a nested type without its fingerprint.
+ * tests/optrid/wire_test.cpp derives each again from the getEncodedSize()
+ * of lcm-gen's C++ types.
+ */
+namespace layout
+{
+/* keypoint_triplets_t, per point: int64 point_id, float uv[3][2]. */
+constexpr size_t kTripletPointId = 8;
+constexpr size_t kTripletUv = 3 * 2 * 4;
+constexpr size_t kTripletPerPoint = kTripletPointId + kTripletUv; /* 32 */
+
+/* keypoint_tracks_t, per point: int64 point_id, int32 mask, and per camera
+ * float uv[..][2]. */
+constexpr size_t kTrackPointId = 8;
+constexpr size_t kTrackMask = 4;
+constexpr size_t kTrackUvPerCamera = 2 * 4;
+
+/* points3d_t, per point: int64 point_id, double xyz[3], float err_px2,
+ * int8 status. */
+constexpr size_t kPoints3dPointId = 8;
+constexpr size_t kPoints3dXyz = 3 * 8;
+constexpr size_t kPoints3dErr = 4;
+constexpr size_t kPoints3dStatus = 1;
+constexpr size_t kPoints3dPerPoint =
+    kPoints3dPointId + kPoints3dXyz + kPoints3dErr + kPoints3dStatus; /* 37 */
+
+/* The smallest camera_t: string name "" (4 + 1), int32 width and height
+ * (4 + 4), double K[3][3] (72), int32 num_distortion (4) with no
+ * distortion, double R[3][3] (72) and t[3] (24). */
+constexpr size_t kMinCamera = 5 + 4 + 4 + 72 + 4 + 72 + 24; /* 185 */
+
+/* daemon_status_t: the int64 counters between exiting and interval_us,
+ * received .. ignored (10) and points .. points_failed (4). */
+constexpr int kStatusCounters = 10 + 4; /* 14 */
+/* daemon_status_t, between interval_us and num_channels: double
+ * messages_per_second and points_per_second (2 * 8); int32
+ * latency_p50_us, latency_p99_us, latency_max_us, queue_depth,
+ * queue_capacity and threads (6 * 4). */
+constexpr size_t kStatusIntervalToChannels = 2 * 8 + 6 * 4; /* 40 */
+} // namespace layout
+
 /* The fingerprint of a message, or false when it is shorter than 8 bytes. */
 bool wire_fingerprint(const uint8_t *data, size_t size, int64_t *fingerprint);
 

@@ -51,7 +51,91 @@ size_t num_points_offset(const std::string &rig)
     return 8 + 8 + 8 + 4 + rig.size() + 1 + 3;
 }
 
+/* Where `pattern` first occurs in b (b.size() if nowhere). */
+size_t find_bytes(const std::vector<uint8_t> &b, const std::vector<uint8_t> &pattern)
+{
+    for (size_t at = 0; at + pattern.size() <= b.size(); ++at)
+        if (std::memcmp(b.data() + at, pattern.data(), pattern.size()) == 0)
+            return at;
+    return b.size();
+}
+
 } // namespace
+
+/* The sizes wire.hpp names, derived again from lcm-gen's encoders: the
+ * growth of getEncodedSize() with one more point or camera, and where
+ * fields land in an encoded status. */
+START_TEST(layout_sizes_are_those_of_the_generated_encoders)
+{
+    namespace L = optrid::layout;
+    const auto t0 = make_triplets("r", 0, 1, 2, some_points(0));
+    const auto t1 = make_triplets("r", 0, 1, 2, some_points(1));
+    ck_assert_int_eq(t1.getEncodedSize() - t0.getEncodedSize(), (int)L::kTripletPerPoint);
+    ck_assert_int_eq(sizeof t1.point_id[0], (int)L::kTripletPointId);
+
+    /* Tracks: one more point with two cameras, and one more camera (one
+     * more int8 index, and its uv in the point). */
+    const std::vector<std::array<double, 2>> two = {{1, 2}, {3, 4}}, three = {{1, 2}, {3, 4}, {5, 6}};
+    const auto k0 = make_tracks("r", {0, 1}, {}, {}, false);
+    const auto k1 = make_tracks("r", {0, 1}, {two}, {3}, false);
+    const auto k1c3 = make_tracks("r", {0, 1, 2}, {three}, {3}, false);
+    ck_assert_int_eq(k1c3.getEncodedSize() - k1.getEncodedSize() - 1, (int)L::kTrackUvPerCamera);
+    ck_assert_int_eq(k1.getEncodedSize() - k0.getEncodedSize(),
+                     (int)(L::kTrackPointId + L::kTrackMask + 2 * L::kTrackUvPerCamera));
+    ck_assert_int_eq(sizeof k1.point_id[0], (int)L::kTrackPointId);
+    ck_assert_int_eq(sizeof k1.mask[0], (int)L::kTrackMask);
+
+    optri::points3d_t p0{};
+    p0.rig = "r";
+    optri::points3d_t p1 = p0;
+    p1.num_points = 1;
+    p1.point_id = {1};
+    p1.xyz = {{1.0, 2.0, 3.0}};
+    p1.err_px2 = {0.5f};
+    p1.status = {0};
+    ck_assert_int_eq(p1.getEncodedSize() - p0.getEncodedSize(), (int)L::kPoints3dPerPoint);
+    ck_assert_int_eq(sizeof p1.point_id[0], (int)L::kPoints3dPointId);
+    ck_assert_int_eq(3 * sizeof p1.xyz[0][0], (int)L::kPoints3dXyz);
+    ck_assert_int_eq(sizeof p1.err_px2[0], (int)L::kPoints3dErr);
+    ck_assert_int_eq(sizeof p1.status[0], (int)L::kPoints3dStatus);
+
+    /* A camera nests without its fingerprint: one more empty camera adds
+     * the smallest camera_t. */
+    optri::rig_calibration_t r0{};
+    r0.rig = "r";
+    optri::rig_calibration_t r1 = r0;
+    r1.num_cameras = 1;
+    r1.cameras.resize(1);
+    r1.cameras[0] = optri::camera_t{};
+    ck_assert_int_eq(r1.getEncodedSize() - r0.getEncodedSize(), (int)L::kMinCamera);
+
+    /* daemon_status_t: uptime_us, exiting, the counters, interval_us, the
+     * rates and gauges, num_channels and the first channel, found by
+     * sentinel values. */
+    optri::daemon_status_t st{};
+    st.daemon = "d";
+    st.uptime_us = 0x1111111111111111;
+    st.interval_us = 0x2222222222222222;
+    st.num_channels = 1;
+    st.channel = {"ch@"};
+    st.channel_received = {0};
+    st.channel_gaps = {0};
+    const auto b = encode(st);
+    const size_t uptime = find_bytes(b, std::vector<uint8_t>(8, 0x11));
+    const size_t interval = find_bytes(b, std::vector<uint8_t>(8, 0x22));
+    const size_t channel = find_bytes(b, {'c', 'h', '@', 0});
+    ck_assert(uptime < b.size() && interval < b.size() && channel < b.size());
+    ck_assert_int_eq(interval - (uptime + 8 + 1), 8 * L::kStatusCounters);
+    /* num_channels (4) and the string's length (4) come before its bytes. */
+    ck_assert_int_eq(channel - 8 - (interval + 8), (int)L::kStatusIntervalToChannels);
+    optrid::StatusSummary sum;
+    std::string detail;
+    ck_assert_msg(optrid::parse_status_summary(b.data(), b.size(), 8, &sum, &detail), "%s",
+                  detail.c_str());
+    ck_assert(sum.daemon == "d" && sum.interval_us == st.interval_us && !sum.exiting);
+    ck_assert(sum.channels.size() == 1 && sum.channels[0] == "ch@");
+}
+END_TEST
 
 START_TEST(triplets_fields_read_back_as_encoded)
 {
@@ -222,6 +306,8 @@ START_TEST(fingerprints_are_those_of_the_cpp_types)
     ck_assert(optrid::fingerprint_points3d() == optri::points3d_t::getHash());
     ck_assert(optrid::fingerprint_rig_calibration() == optri::rig_calibration_t::getHash());
     ck_assert(optrid::fingerprint_daemon_status() == optri::daemon_status_t::getHash());
+    ck_assert(optrid::fingerprint_keypoint_tracks() == optri::keypoint_tracks_t::getHash());
+    ck_assert(optrid::fingerprint_track_points() == optri::track_points_t::getHash());
 }
 END_TEST
 
@@ -343,6 +429,7 @@ int main()
     tcase_add_test(tc, bad_strings_are_malformed);
     tcase_add_test(tc, other_types_and_noise_are_malformed_with_the_type_named);
     tcase_add_test(tc, fingerprints_are_those_of_the_cpp_types);
+    tcase_add_test(tc, layout_sizes_are_those_of_the_generated_encoders);
     tcase_add_test(tc, rig_calibration_fields_read_back_as_encoded);
     tcase_add_test(tc, rig_calibration_breakage_is_refused);
     tcase_add_test(tc, answers_read_back_as_encoded_and_breakage_is_refused);
