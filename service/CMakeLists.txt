@@ -36,10 +36,10 @@ install(TARGETS optri_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 #   calibration  FileStorage files and rig_calibration_t -> rigs, one rule set
 #   undistort    cv::undistortPoints to convergence, checked
 #   rig_cache    one core rig per (rig, camera triple), LRU
-#   handler      bytes in -> one points3d_t out (no LCM calls)
+#   handler      bytes in -> one answer out (no LCM calls)
 #   workers      bounded queue, worker threads, chunks of a message
 #   status       counters -> daemon_status_t
-#   loop         the receiving thread: select, calibration updates, status
+#   loop         the receiving thread: poll, calibration updates, status
 #   options      the command line
 if(OPTRI_BUILD_DAEMON)
   find_package(OpenCV REQUIRED COMPONENTS core calib3d)

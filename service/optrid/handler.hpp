@@ -1,10 +1,10 @@
 /*
- * handler.hpp -- one input message in, exactly one encoded
- * optri.points3d_t out.  No LCM calls: the unit tests, the memq:// tests
+ * handler.hpp -- one input message in, exactly one encoded answer out
+ * (optri.points3d_t or optri.track_points_t).  No LCM calls: the unit tests, the memq:// tests
  * and the fuzz target drive it directly, and the loop (loop.hpp) only moves
  * bytes between it and the bus.
  *
- * A message goes through three phases, so that the loop can answer broken
+ * A message goes through four phases, so that the loop can answer broken
  * messages at once on its receiving thread and spread the points of good
  * ones over its workers:
  *

@@ -1,7 +1,8 @@
 /*
  * loop.hpp -- optrid's receiving thread: LCM's file descriptor and the
- * stop pipe in one poll(), the calibration and status channels, the status
- * publisher, and the hand-over of good messages to the workers.
+ * stop pipe in one poll() (offline: the log read event by event, the stop
+ * pipe polled between events), the calibration and status channels, the
+ * status publisher, and the hand-over of good messages to the workers.
  *
  * Every message on an input channel gets exactly one answer:
  *   - one that check() refuses, or that finds the queue full, is answered
