@@ -41,6 +41,7 @@ install(TARGETS optri_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 #   status       counters -> daemon_status_t
 #   loop         the receiving thread: poll, calibration updates, status
 #   options      the command line
+#   numbers      the number parsers of the command lines (optri-replay too)
 if(OPTRI_BUILD_DAEMON)
   find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   find_package(PkgConfig REQUIRED)
@@ -59,7 +60,8 @@ if(OPTRI_BUILD_DAEMON)
     optrid/log_reader.cpp
     optrid/fleet.cpp
     optrid/loop.cpp
-    optrid/options.cpp)
+    optrid/options.cpp
+    optrid/numbers.cpp)
   set_target_properties(optrid_core PROPERTIES
     CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_include_directories(optrid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/optrid)

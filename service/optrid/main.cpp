@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include <fcntl.h>
@@ -26,6 +27,7 @@
 
 #include "calibration.hpp"
 #include "loop.hpp"
+#include "numbers.hpp"
 #include "options.hpp"
 #include "receive_socket.hpp"
 
@@ -130,16 +132,12 @@ bool offline_input(const std::string &in_url, const std::string &output_url,
         const std::string kv = in_url.substr(at + 1, end == std::string::npos ? end : end - at - 1);
         const std::string key = kv.substr(0, kv.find('='));
         const std::string value = kv.find('=') == std::string::npos ? "" : kv.substr(kv.find('=') + 1);
-        char *stop = nullptr;
-        errno = 0;
         if (key == "mode" && value != "r") {
             std::fprintf(stderr, "optrid: --lcm-url %s: an input log is read with mode=r\n",
                          in_url.c_str());
             return false;
         } else if (key == "speed") {
-            loop->offline_speed = std::strtod(value.c_str(), &stop);
-            if (value.empty() || *stop != '\0' || !(loop->offline_speed >= 0) ||
-                loop->offline_speed > 1e9) {
+            if (!optrid::parse_number(value.c_str(), 0.0, 1e9, &loop->offline_speed)) {
                 std::fprintf(stderr,
                              "optrid: --lcm-url %s: speed=%s is not a number >= 0 (0: as fast "
                              "as the workers go)\n",
@@ -147,14 +145,16 @@ bool offline_input(const std::string &in_url, const std::string &output_url,
                 return false;
             }
         } else if (key == "start_timestamp") {
-            loop->offline_start_timestamp = std::strtoll(value.c_str(), &stop, 10);
-            if (value.empty() || *stop != '\0' || errno != 0) {
+            long long ts;
+            if (!optrid::parse_integer(value.c_str(), std::numeric_limits<long long>::min(),
+                                       std::numeric_limits<long long>::max(), &ts)) {
                 std::fprintf(stderr,
                              "optrid: --lcm-url %s: start_timestamp=%s is not an integer "
                              "(microseconds)\n",
                              in_url.c_str(), value.c_str());
                 return false;
             }
+            loop->offline_start_timestamp = ts;
         } else if (key != "mode") {
             std::fprintf(stderr,
                          "optrid: --lcm-url %s: unknown parameter '%s' (an input log takes "

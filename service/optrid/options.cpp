@@ -4,14 +4,13 @@
  */
 #include "options.hpp"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <cstring>
+#include <limits>
 
 #include <getopt.h>
 #include <unistd.h>
 
+#include "numbers.hpp"
 #include "optri/optri.h"
 
 namespace optrid
@@ -48,27 +47,6 @@ int online_cpus()
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n < 1 ? 1 : (n > kMaxThreads ? (int)kMaxThreads : (int)n);
-}
-
-bool parse_long(const char *text, long lo, long hi, long *v)
-{
-    char *end;
-    errno = 0;
-    long x = std::strtol(text, &end, 10);
-    if (end == text || *end != '\0' || errno != 0 || x < lo || x > hi)
-        return false;
-    *v = x;
-    return true;
-}
-
-bool parse_double(const char *text, double lo, double *v)
-{
-    char *end;
-    double x = std::strtod(text, &end);
-    if (end == text || *end != '\0' || !std::isfinite(x) || !(x >= lo))
-        return false;
-    *v = x;
-    return true;
 }
 
 void usage_error(FILE *err, const std::string &what)
@@ -132,6 +110,120 @@ void print_usage(FILE *fp)
         d.status_period_s, online_cpus(), d.queue_capacity, (long long)HandlerConfig().max_points);
 }
 
+namespace
+{
+
+/* An option that names something (a file, a URL, a channel); false when c
+ * is not one. */
+bool set_name(int c, const char *arg, Options *opt)
+{
+    switch (c) {
+    case OPT_CONFIG:
+        opt->config_path = arg;
+        return true;
+    case OPT_LCM_URL:
+        opt->lcm_url = arg;
+        return true;
+    case OPT_OUTPUT_URL:
+        opt->output_url = arg;
+        return true;
+    case OPT_INPUT:
+        opt->loop.input_regex = arg;
+        return true;
+    case OPT_OUTPUT:
+        opt->loop.output_channel = arg;
+        return true;
+    case OPT_CALIBRATION_CHANNEL:
+        opt->loop.calibration_channel = arg;
+        return true;
+    case OPT_STATUS_CHANNEL:
+        opt->loop.status_channel = arg;
+        return true;
+    default:
+        return false;
+    }
+}
+
+/* A count or a quantity (c is one of them), range-checked; false with *why. */
+bool set_number(int c, const char *arg, Options *opt, std::string *why)
+{
+    const std::string quoted = std::string("'") + arg + "'";
+    long long v;
+    switch (c) {
+    case OPT_THREADS:
+        if (!parse_integer(arg, 1, kMaxThreads, &v)) {
+            *why = "--threads: " + quoted + " is not 1 .. " + std::to_string(kMaxThreads);
+            return false;
+        }
+        opt->loop.threads = (int)v;
+        return true;
+    case OPT_MAX_POINTS:
+        if (!parse_integer(arg, 0, kMaxMaxPoints, &v)) {
+            *why = "--max-points: " + quoted + " is not 0 .. " + std::to_string(kMaxMaxPoints);
+            return false;
+        }
+        opt->handler.max_points = v;
+        return true;
+    case OPT_MAX_ERROR:
+        if (!parse_number(arg, 0.0, std::numeric_limits<double>::max(),
+                          &opt->handler.max_error_px2)) {
+            *why = "--max-error: " + quoted + " is not a number >= 0 (pixels^2)";
+            return false;
+        }
+        return true;
+    case OPT_QUEUE:
+        if (!parse_integer(arg, 1, kMaxQueue, &v)) {
+            *why = "--queue: " + quoted + " is not 1 .. " + std::to_string(kMaxQueue);
+            return false;
+        }
+        opt->loop.queue_capacity = (size_t)v;
+        return true;
+    case OPT_STATUS_PERIOD:
+        if (!parse_number(arg, 0.001, 3600.0, &opt->loop.status_period_s)) {
+            *why = "--status-period: " + quoted + " is not 0.001 .. 3600 seconds";
+            return false;
+        }
+        return true;
+    default:
+        *why = "option " + std::to_string(c) + " is not a number option";
+        return false;
+    }
+}
+
+bool set_method(const char *arg, Options *opt, std::string *why)
+{
+    if (std::strcmp(arg, "optimal") == 0) {
+        opt->handler.options.method = OPTRI_METHOD_OPTIMAL;
+    } else if (std::strcmp(arg, "linear") == 0) {
+        opt->handler.options.method = OPTRI_METHOD_LINEAR;
+    } else {
+        *why = std::string("--method: '") + arg + "' is not optimal or linear";
+        return false;
+    }
+    return true;
+}
+
+/* What the options must add up to once all are read; false with *why. */
+bool check_complete(int argc, char **argv, const Options &opt, std::string *why)
+{
+    if (optind < argc) {
+        *why = std::string("unexpected argument '") + argv[optind] + "'";
+        return false;
+    }
+    if (opt.config_path.empty()) {
+        *why = "--config FILE is required";
+        return false;
+    }
+    for (const std::string *ch : {&opt.loop.calibration_channel, &opt.loop.status_channel})
+        if (ch->empty()) {
+            *why = "channel names may not be empty";
+            return false;
+        }
+    return true;
+}
+
+} // namespace
+
 ParseOutcome parse_options(int argc, char **argv, Options *opt, FILE *out, FILE *err)
 {
     static const struct option long_options[] = {
@@ -157,78 +249,25 @@ ParseOutcome parse_options(int argc, char **argv, Options *opt, FILE *out, FILE 
     *opt = Options();
     opt->loop.threads = online_cpus();
     int c;
-    long v;
+    std::string why;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", long_options, nullptr)) != -1) {
+        if (set_name(c, optarg, opt))
+            continue;
         switch (c) {
-        case OPT_CONFIG:
-            opt->config_path = optarg;
-            break;
-        case OPT_LCM_URL:
-            opt->lcm_url = optarg;
-            break;
-        case OPT_OUTPUT_URL:
-            opt->output_url = optarg;
-            break;
-        case OPT_INPUT:
-            opt->loop.input_regex = optarg;
-            break;
-        case OPT_OUTPUT:
-            opt->loop.output_channel = optarg;
-            break;
-        case OPT_CALIBRATION_CHANNEL:
-            opt->loop.calibration_channel = optarg;
-            break;
-        case OPT_STATUS_CHANNEL:
-            opt->loop.status_channel = optarg;
-            break;
         case OPT_THREADS:
-            if (!parse_long(optarg, 1, kMaxThreads, &v)) {
-                usage_error(err, std::string("--threads: '") + optarg + "' is not 1 .. " +
-                                     std::to_string(kMaxThreads));
-                return ParseOutcome::usage_error;
-            }
-            opt->loop.threads = (int)v;
-            break;
         case OPT_MAX_POINTS:
-            if (!parse_long(optarg, 0, kMaxMaxPoints, &v)) {
-                usage_error(err, std::string("--max-points: '") + optarg + "' is not 0 .. " +
-                                     std::to_string(kMaxMaxPoints));
-                return ParseOutcome::usage_error;
-            }
-            opt->handler.max_points = v;
-            break;
         case OPT_MAX_ERROR:
-            if (!parse_double(optarg, 0.0, &opt->handler.max_error_px2)) {
-                usage_error(err, std::string("--max-error: '") + optarg +
-                                     "' is not a number >= 0 (pixels^2)");
-                return ParseOutcome::usage_error;
-            }
-            break;
         case OPT_QUEUE:
-            if (!parse_long(optarg, 1, kMaxQueue, &v)) {
-                usage_error(err, std::string("--queue: '") + optarg + "' is not 1 .. " +
-                                     std::to_string(kMaxQueue));
-                return ParseOutcome::usage_error;
-            }
-            opt->loop.queue_capacity = (size_t)v;
-            break;
         case OPT_STATUS_PERIOD:
-            if (!parse_double(optarg, 0.001, &opt->loop.status_period_s) ||
-                opt->loop.status_period_s > 3600.0) {
-                usage_error(err, std::string("--status-period: '") + optarg +
-                                     "' is not 0.001 .. 3600 seconds");
+            if (!set_number(c, optarg, opt, &why)) {
+                usage_error(err, why);
                 return ParseOutcome::usage_error;
             }
             break;
         case OPT_METHOD:
-            if (std::strcmp(optarg, "optimal") == 0) {
-                opt->handler.options.method = OPTRI_METHOD_OPTIMAL;
-            } else if (std::strcmp(optarg, "linear") == 0) {
-                opt->handler.options.method = OPTRI_METHOD_LINEAR;
-            } else {
-                usage_error(err,
-                            std::string("--method: '") + optarg + "' is not optimal or linear");
+            if (!set_method(optarg, opt, &why)) {
+                usage_error(err, why);
                 return ParseOutcome::usage_error;
             }
             break;
@@ -253,19 +292,10 @@ ParseOutcome parse_options(int argc, char **argv, Options *opt, FILE *out, FILE 
             return ParseOutcome::usage_error;
         }
     }
-    if (optind < argc) {
-        usage_error(err, std::string("unexpected argument '") + argv[optind] + "'");
+    if (!check_complete(argc, argv, *opt, &why)) {
+        usage_error(err, why);
         return ParseOutcome::usage_error;
     }
-    if (opt->config_path.empty()) {
-        usage_error(err, "--config FILE is required");
-        return ParseOutcome::usage_error;
-    }
-    for (const std::string *ch : {&opt->loop.calibration_channel, &opt->loop.status_channel})
-        if (ch->empty()) {
-            usage_error(err, "channel names may not be empty");
-            return ParseOutcome::usage_error;
-        }
     return ParseOutcome::run;
 }
 
