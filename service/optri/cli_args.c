@@ -103,14 +103,25 @@ static int parse_threads(const char *text, int *n)
     return 0;
 }
 
+/* A number that is the whole of text (strtod); the callers' checks give
+ * the range. */
+static int parse_number(const char *text, double *v)
+{
+    char *end;
+    double x = strtod(text, &end);
+    if (end == text || *end != '\0') {
+        return -1;
+    }
+    *v = x;
+    return 0;
+}
+
 /* A pixel noise in the range the core accepts for sigma_px (its check
  * decides). */
 static int parse_sigma(const char *text, double *sigma)
 {
-    char *end;
     optri_options_t o = optri_options_default();
-    o.sigma_px = strtod(text, &end);
-    if (end == text || *end != '\0' || optri_options_check(&o) != OPTRI_OPTION_NONE) {
+    if (parse_number(text, &o.sigma_px) != 0 || optri_options_check(&o) != OPTRI_OPTION_NONE) {
         return -1;
     }
     *sigma = o.sigma_px;
@@ -119,9 +130,8 @@ static int parse_sigma(const char *text, double *sigma)
 
 static int parse_f0(const char *text, double *f0)
 {
-    char *end;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || optri_f0_check(v) != OPTRI_OPTION_NONE) {
+    double v;
+    if (parse_number(text, &v) != 0 || optri_f0_check(v) != OPTRI_OPTION_NONE) {
         return -1;
     }
     *f0 = v;
@@ -135,6 +145,16 @@ static void rule_error(FILE *err, const char *option, optri_option_t field, cons
     snprintf(what, sizeof what, "%s %s, not", option, optri_option_rule(field));
     usage_error(err, what, arg);
 }
+
+/* Keep going: not an outcome of cli_args_parse(). */
+#define CLI_ARGS_CONTINUE (-1)
+
+/* The jobs of cli_args_parse(), in its order (defined after it). */
+static void set_defaults(cli_args_t *args);
+static int parse_command(int argc, char **argv, FILE *out, FILE *err);
+static int apply_option(int opt, char **argv, cli_args_t *args, int *sigma_given, FILE *out,
+                        FILE *err);
+static int finish_args(int argc, char **argv, cli_args_t *args, int sigma_given, FILE *err);
 
 cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE *out, FILE *err)
 {
@@ -150,8 +170,31 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, OPT_VERSION},
         {NULL, 0, NULL, 0}};
-    int opt;
+    int opt, rc, sigma_given = 0;
 
+    set_defaults(args);
+    rc = parse_command(argc, argv, out, err);
+    if (rc != CLI_ARGS_CONTINUE) {
+        return (cli_args_outcome_t)rc;
+    }
+    /* Parse after the command: argv[1] plays the role of argv[0].  The
+     * leading ':' makes a missing value its own case; opterr = 0 because
+     * getopt's own messages would be prefixed with "triangulate:". */
+    argc -= 1;
+    argv += 1;
+    opterr = 0;
+    optind = 1;
+    while ((opt = getopt_long(argc, argv, ":c:m:o:h", long_options, NULL)) != -1) {
+        rc = apply_option(opt, argv, args, &sigma_given, out, err);
+        if (rc != CLI_ARGS_CONTINUE) {
+            return (cli_args_outcome_t)rc;
+        }
+    }
+    return (cli_args_outcome_t)finish_args(argc, argv, args, sigma_given, err);
+}
+
+static void set_defaults(cli_args_t *args)
+{
     args->n_cameras = 0;
     args->method = OPTRI_METHOD_OPTIMAL;
     args->f0 = OPTRI_DEFAULT_F0;
@@ -161,8 +204,17 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
     args->n_threads = 1;
     args->covariance = 0;
     args->sigma_px = 0.0;
-    int sigma_given = 0;
+}
 
+static void print_version(FILE *out)
+{
+    fprintf(out, "optri %d.%d.%d\n", OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR,
+            OPTRI_VERSION_PATCH);
+}
+
+/* argv[1]: --help, --version or the one command, triangulate. */
+static int parse_command(int argc, char **argv, FILE *out, FILE *err)
+{
     if (argc < 2) {
         usage_error(err, "no command given", NULL);
         return CLI_ARGS_USAGE_ERROR;
@@ -172,88 +224,87 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
         return CLI_ARGS_DONE;
     }
     if (strcmp(argv[1], "--version") == 0) {
-        fprintf(out, "optri %d.%d.%d\n", OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR,
-                OPTRI_VERSION_PATCH);
+        print_version(out);
         return CLI_ARGS_DONE;
     }
     if (strcmp(argv[1], "triangulate") != 0) {
         usage_error(err, "unknown command", argv[1]);
         return CLI_ARGS_USAGE_ERROR;
     }
+    return CLI_ARGS_CONTINUE;
+}
 
-    /* Parse after the command: argv[1] plays the role of argv[0].  The
-     * leading ':' makes a missing value its own case; opterr = 0 because
-     * getopt's own messages would be prefixed with "triangulate:". */
-    argc -= 1;
-    argv += 1;
-    opterr = 0;
-    optind = 1;
-    while ((opt = getopt_long(argc, argv, ":c:m:o:h", long_options, NULL)) != -1) {
-        switch (opt) {
-        case 'c':
-            if (args->n_cameras == OPTRI_MAX_VIEWS) {
-                char what[64];
-                snprintf(what, sizeof what, "more than %d --camera options; the extra one is",
-                         OPTRI_MAX_VIEWS);
-                usage_error(err, what, optarg);
-                return CLI_ARGS_USAGE_ERROR;
-            }
-            args->camera_paths[args->n_cameras++] = optarg;
-            break;
-        case 'm':
-            if (strcmp(optarg, "optimal") == 0) {
-                args->method = OPTRI_METHOD_OPTIMAL;
-            } else if (strcmp(optarg, "linear") == 0) {
-                args->method = OPTRI_METHOD_LINEAR;
-            } else {
-                usage_error(err, "--method must be optimal or linear, not", optarg);
-                return CLI_ARGS_USAGE_ERROR;
-            }
-            break;
-        case OPT_F0:
-            if (parse_f0(optarg, &args->f0) != 0) {
-                rule_error(err, "--f0", OPTRI_OPTION_F0, optarg);
-                return CLI_ARGS_USAGE_ERROR;
-            }
-            break;
-        case OPT_THREADS:
-            if (parse_threads(optarg, &args->n_threads) != 0) {
-                rule_error(err, "--threads", OPTRI_OPTION_N_THREADS, optarg);
-                return CLI_ARGS_USAGE_ERROR;
-            }
-            break;
-        case 'o':
-            args->output_path = strcmp(optarg, "-") == 0 ? NULL : optarg;
-            break;
-        case OPT_COVARIANCE:
-            args->covariance = 1;
-            break;
-        case OPT_SIGMA:
-            if (parse_sigma(optarg, &args->sigma_px) != 0) {
-                rule_error(err, "--sigma", OPTRI_OPTION_SIGMA_PX, optarg);
-                return CLI_ARGS_USAGE_ERROR;
-            }
-            sigma_given = 1;
-            break;
-        case OPT_NO_PROGRESS:
-            args->progress = 0;
-            break;
-        case 'h':
-            cli_args_usage(out);
-            return CLI_ARGS_DONE;
-        case OPT_VERSION:
-            fprintf(out, "optri %d.%d.%d\n", OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR,
-                    OPTRI_VERSION_PATCH);
-            return CLI_ARGS_DONE;
-        case ':':
-            usage_error(err, "option needs a value", argv[optind - 1]);
-            return CLI_ARGS_USAGE_ERROR;
-        default:
-            usage_error(err, "unknown option", argv[optind - 1]);
+/* One option from getopt_long() into *args. */
+static int apply_option(int opt, char **argv, cli_args_t *args, int *sigma_given, FILE *out,
+                        FILE *err)
+{
+    switch (opt) {
+    case 'c':
+        if (args->n_cameras == OPTRI_MAX_VIEWS) {
+            char what[64];
+            snprintf(what, sizeof what, "more than %d --camera options; the extra one is",
+                     OPTRI_MAX_VIEWS);
+            usage_error(err, what, optarg);
             return CLI_ARGS_USAGE_ERROR;
         }
+        args->camera_paths[args->n_cameras++] = optarg;
+        return CLI_ARGS_CONTINUE;
+    case 'm':
+        if (strcmp(optarg, "optimal") == 0) {
+            args->method = OPTRI_METHOD_OPTIMAL;
+        } else if (strcmp(optarg, "linear") == 0) {
+            args->method = OPTRI_METHOD_LINEAR;
+        } else {
+            usage_error(err, "--method must be optimal or linear, not", optarg);
+            return CLI_ARGS_USAGE_ERROR;
+        }
+        return CLI_ARGS_CONTINUE;
+    case OPT_F0:
+        if (parse_f0(optarg, &args->f0) != 0) {
+            rule_error(err, "--f0", OPTRI_OPTION_F0, optarg);
+            return CLI_ARGS_USAGE_ERROR;
+        }
+        return CLI_ARGS_CONTINUE;
+    case OPT_THREADS:
+        if (parse_threads(optarg, &args->n_threads) != 0) {
+            rule_error(err, "--threads", OPTRI_OPTION_N_THREADS, optarg);
+            return CLI_ARGS_USAGE_ERROR;
+        }
+        return CLI_ARGS_CONTINUE;
+    case 'o':
+        args->output_path = strcmp(optarg, "-") == 0 ? NULL : optarg;
+        return CLI_ARGS_CONTINUE;
+    case OPT_COVARIANCE:
+        args->covariance = 1;
+        return CLI_ARGS_CONTINUE;
+    case OPT_SIGMA:
+        if (parse_sigma(optarg, &args->sigma_px) != 0) {
+            rule_error(err, "--sigma", OPTRI_OPTION_SIGMA_PX, optarg);
+            return CLI_ARGS_USAGE_ERROR;
+        }
+        *sigma_given = 1;
+        return CLI_ARGS_CONTINUE;
+    case OPT_NO_PROGRESS:
+        args->progress = 0;
+        return CLI_ARGS_CONTINUE;
+    case 'h':
+        cli_args_usage(out);
+        return CLI_ARGS_DONE;
+    case OPT_VERSION:
+        print_version(out);
+        return CLI_ARGS_DONE;
+    case ':':
+        usage_error(err, "option needs a value", argv[optind - 1]);
+        return CLI_ARGS_USAGE_ERROR;
+    default:
+        usage_error(err, "unknown option", argv[optind - 1]);
+        return CLI_ARGS_USAGE_ERROR;
     }
+}
 
+/* The points file after the options, and what the options must add up to. */
+static int finish_args(int argc, char **argv, cli_args_t *args, int sigma_given, FILE *err)
+{
     if (optind < argc) {
         args->input_path = strcmp(argv[optind], "-") == 0 ? NULL : argv[optind];
         optind++;
