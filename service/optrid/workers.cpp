@@ -102,14 +102,14 @@ size_t WorkerPool::depth() const
 bool WorkerPool::idle() const
 {
     std::lock_guard<std::mutex> lock(mutex_);
-    return queue_.empty() && open_.empty() && busy_ == 0;
+    return nothing_left();
 }
 
 bool WorkerPool::wait_idle(int timeout_ms)
 {
     std::unique_lock<std::mutex> lock(mutex_);
     return idle_cv_.wait_for(lock, std::chrono::milliseconds(timeout_ms),
-                             [this] { return queue_.empty() && open_.empty() && busy_ == 0; });
+                             [this] { return nothing_left(); });
 }
 
 void WorkerPool::abandon_queued(const std::string &why)
@@ -252,8 +252,7 @@ void WorkerPool::run()
         } else if (!queue_.empty() && !free_slots_.empty()) {
             start_message(lock);
         } else {
-            const bool nothing = queue_.empty() && open_.empty() && busy_ == 0;
-            if (nothing) {
+            if (nothing_left()) {
                 idle_cv_.notify_all();
                 if (stopping_)
                     break;
@@ -261,7 +260,7 @@ void WorkerPool::run()
             work_cv_.wait(lock);
             continue;
         }
-        if (queue_.empty() && open_.empty() && busy_ == 0) {
+        if (nothing_left()) {
             idle_cv_.notify_all();
             work_cv_.notify_all(); /* let stopping workers see it */
         }

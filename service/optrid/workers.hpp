@@ -96,6 +96,9 @@ class WorkerPool
         size_t pending = 0; /* chunks not finished */
     };
 
+    /* idle(), with mutex_ held: nothing queued, no chunk left to take, no
+     * worker holding a message or chunk. */
+    bool nothing_left() const { return queue_.empty() && open_.empty() && busy_ == 0; }
     void run();
     void start_message(std::unique_lock<std::mutex> &lock);
     void finish_slot(Slot *slot);
