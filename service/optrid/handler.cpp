@@ -50,6 +50,23 @@ int32_t latency(int64_t recv_utime, int64_t now)
     return d > INT32_MAX ? INT32_MAX : (int32_t)d;
 }
 
+/* lcm_coretypes.h copies arrays with memcpy, and memcpy from NULL is
+ * undefined even for zero bytes: an empty array of an answer points here
+ * instead (one per encoding; never read, as its count is 0). */
+struct EmptyArrays {
+    int64_t id = 0;
+    double xyz[3] = {0, 0, 0};
+    double *xyz_row = xyz;
+    float f[6] = {0, 0, 0, 0, 0, 0};
+    float *f_row = f;
+    int8_t status = 0;
+    int32_t views = 0;
+
+    EmptyArrays() = default;
+    EmptyArrays(const EmptyArrays &) = delete; /* the rows point into it */
+    EmptyArrays &operator=(const EmptyArrays &) = delete;
+};
+
 /* Fill in the fields every answer has. */
 void fill_header(const Check &check, int64_t out_seq, optri_points3d_t *msg)
 {
@@ -83,15 +100,10 @@ void encode_tracks(const Check &check, const Job *job, int64_t out_seq, int8_t m
     msg.rig = const_cast<char *>(check.rig_name.c_str());
     msg.out_seq = out_seq;
     msg.calibration_version = check.rig ? check.rig->version : -1;
-    /* lcm_coretypes.h copies arrays with memcpy, and memcpy from NULL is
-     * undefined even for zero bytes: empty arrays get a valid address. */
-    int64_t no_id = 0;
-    double no_xyz[3] = {0, 0, 0}, *no_row = no_xyz;
-    float no_f[6] = {0, 0, 0, 0, 0, 0}, *no_frow = no_f;
-    int8_t no_status = 0;
-    int32_t no_views = 0;
-    msg.point_id = &no_id, msg.xyz = &no_row, msg.err_px2 = no_f, msg.status = &no_status;
-    msg.views = &no_views, msg.covariance = &no_frow, msg.sigma_px = no_f;
+    EmptyArrays none;
+    msg.point_id = &none.id, msg.xyz = &none.xyz_row, msg.err_px2 = none.f;
+    msg.status = &none.status, msg.views = &none.views, msg.covariance = &none.f_row;
+    msg.sigma_px = none.f;
     thread_local std::vector<double *> rows;
     thread_local std::vector<float *> cov_rows;
     thread_local std::vector<float> cov6, sig;
@@ -147,17 +159,12 @@ bool usable_mask(uint32_t m, size_t nc)
 
 void encode(optri_points3d_t msg, std::vector<uint8_t> *out)
 {
-    /* lcm_coretypes.h copies int8 arrays with memcpy, and memcpy from NULL
-     * is undefined even for zero bytes: empty arrays get a valid address. */
-    int64_t no_id = 0;
-    double no_xyz[3] = {0, 0, 0}, *no_row = no_xyz;
-    float no_err = 0;
-    int8_t no_status = 0;
+    EmptyArrays none;
     if (msg.num_points == 0) {
-        msg.point_id = &no_id;
-        msg.xyz = &no_row;
-        msg.err_px2 = &no_err;
-        msg.status = &no_status;
+        msg.point_id = &none.id;
+        msg.xyz = &none.xyz_row;
+        msg.err_px2 = none.f;
+        msg.status = &none.status;
     }
     int size = optri_points3d_t_encoded_size(&msg);
     out->resize((size_t)size);
