@@ -75,7 +75,8 @@ START_TEST(layout_sizes_are_those_of_the_generated_encoders)
 
     /* Tracks: one more point with two cameras, and one more camera (one
      * more int8 index, and its uv in the point). */
-    const std::vector<std::array<double, 2>> two = {{1, 2}, {3, 4}}, three = {{1, 2}, {3, 4}, {5, 6}};
+    const std::vector<std::array<double, 2>> two = {{1, 2}, {3, 4}};
+    const std::vector<std::array<double, 2>> three = {{1, 2}, {3, 4}, {5, 6}};
     const auto k0 = make_tracks("r", {0, 1}, {}, {}, false);
     const auto k1 = make_tracks("r", {0, 1}, {two}, {3}, false);
     const auto k1c3 = make_tracks("r", {0, 1, 2}, {three}, {3}, false);
