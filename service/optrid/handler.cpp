@@ -198,6 +198,21 @@ void count_status(int8_t st, Outcome *o)
         o->points_failed++;
 }
 
+/* The statistics of a job answered MESSAGE_OK, of either type (check()
+ * keeps both types' seq in view.seq). */
+Outcome ok_outcome(const Job &job, int32_t latency_us)
+{
+    Outcome o;
+    o.message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
+    o.seq_known = true;
+    o.seq = job.check.view.seq;
+    o.num_points = (int32_t)job.n;
+    o.latency_us = latency_us;
+    for (size_t i = 0; i < job.n; ++i)
+        count_status(job.status[i], &o);
+    return o;
+}
+
 } // namespace
 
 Handler::Handler(const HandlerConfig &config, CoreRigCache *cache) : config_(config), cache_(cache)
@@ -451,18 +466,11 @@ void Handler::finish(Job *job, int64_t out_seq, int64_t now, std::vector<uint8_t
         return;
     }
     const size_t n = job->n;
+    const int32_t lat = latency(job->recv_utime, now);
     if (job->check.tracks) {
-        const int32_t lat = latency(job->recv_utime, now);
         encode_tracks(job->check, job, out_seq, OPTRI_POINTS3D_T_MESSAGE_OK, std::string(), lat,
                       config_.daemon_id, out);
-        *outcome = Outcome();
-        outcome->message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
-        outcome->seq_known = true;
-        outcome->seq = job->check.tview.seq;
-        outcome->num_points = (int32_t)n;
-        outcome->latency_us = lat;
-        for (size_t i = 0; i < n; ++i)
-            count_status(job->status[i], outcome);
+        *outcome = ok_outcome(*job, lat);
         return;
     }
     /* lcm-gen's C type wants a row pointer per point for xyz[n][3]. */
@@ -479,19 +487,11 @@ void Handler::finish(Job *job, int64_t out_seq, int64_t now, std::vector<uint8_t
     msg.err_px2 = job->err_px2.data();
     msg.status = job->status.data();
     msg.message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
-    msg.latency_us = latency(job->recv_utime, now);
+    msg.latency_us = lat;
     msg.detail = const_cast<char *>("");
     msg.daemon = const_cast<char *>(config_.daemon_id.c_str());
     encode(msg, out);
-
-    *outcome = Outcome();
-    outcome->message_status = msg.message_status;
-    outcome->seq_known = true;
-    outcome->seq = msg.seq;
-    outcome->num_points = msg.num_points;
-    outcome->latency_us = msg.latency_us;
-    for (size_t i = 0; i < n; ++i)
-        count_status(job->status[i], outcome);
+    *outcome = ok_outcome(*job, lat);
 }
 
 void Handler::handle(const Request &req, int64_t out_seq, std::vector<uint8_t> *out,
