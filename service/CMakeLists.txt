@@ -36,11 +36,12 @@ install(TARGETS optri_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 #   calibration  FileStorage files and rig_calibration_t -> rigs, one rule set
 #   undistort    cv::undistortPoints to convergence, checked
 #   rig_cache    one core rig per (rig, camera triple), LRU
-#   handler      bytes in -> one points3d_t out (no LCM calls)
+#   handler      bytes in -> one answer out (no LCM calls)
 #   workers      bounded queue, worker threads, chunks of a message
 #   status       counters -> daemon_status_t
-#   loop         the receiving thread: select, calibration updates, status
+#   loop         the receiving thread: poll, calibration updates, status
 #   options      the command line
+#   numbers      the number parsers of the command lines (optri-replay too)
 if(OPTRI_BUILD_DAEMON)
   find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   find_package(PkgConfig REQUIRED)
@@ -59,13 +60,17 @@ if(OPTRI_BUILD_DAEMON)
     optrid/log_reader.cpp
     optrid/fleet.cpp
     optrid/loop.cpp
-    optrid/options.cpp)
+    optrid/options.cpp
+    optrid/numbers.cpp)
   set_target_properties(optrid_core PROPERTIES
     CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_include_directories(optrid_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/optrid)
   target_compile_options(optrid_core PRIVATE -Wall -Wextra -Wshadow -Werror)
   target_link_libraries(optrid_core PUBLIC optri::optri optri::lcmtypes opencv_core
     opencv_calib3d PkgConfig::GLIB Threads::Threads)
+  # The C++ types' headers: wire.cpp takes the fingerprints from their public
+  # getHash() (it decodes nothing with them; see wire.hpp).
+  target_link_libraries(optrid_core PRIVATE optri_lcmtypes_cpp)
 
   add_executable(optrid optrid/main.cpp)
   set_target_properties(optrid PROPERTIES

@@ -50,6 +50,23 @@ int32_t latency(int64_t recv_utime, int64_t now)
     return d > INT32_MAX ? INT32_MAX : (int32_t)d;
 }
 
+/* lcm_coretypes.h copies arrays with memcpy, and memcpy from NULL is
+ * undefined even for zero bytes: an empty array of an answer points here
+ * instead (one per encoding; never read, as its count is 0). */
+struct EmptyArrays {
+    int64_t id = 0;
+    double xyz[3] = {0, 0, 0};
+    double *xyz_row = xyz;
+    float f[6] = {0, 0, 0, 0, 0, 0};
+    float *f_row = f;
+    int8_t status = 0;
+    int32_t views = 0;
+
+    EmptyArrays() = default;
+    EmptyArrays(const EmptyArrays &) = delete; /* the rows point into it */
+    EmptyArrays &operator=(const EmptyArrays &) = delete;
+};
+
 /* Fill in the fields every answer has. */
 void fill_header(const Check &check, int64_t out_seq, optri_points3d_t *msg)
 {
@@ -83,15 +100,10 @@ void encode_tracks(const Check &check, const Job *job, int64_t out_seq, int8_t m
     msg.rig = const_cast<char *>(check.rig_name.c_str());
     msg.out_seq = out_seq;
     msg.calibration_version = check.rig ? check.rig->version : -1;
-    /* lcm_coretypes.h copies arrays with memcpy, and memcpy from NULL is
-     * undefined even for zero bytes: empty arrays get a valid address. */
-    int64_t no_id = 0;
-    double no_xyz[3] = {0, 0, 0}, *no_row = no_xyz;
-    float no_f[6] = {0, 0, 0, 0, 0, 0}, *no_frow = no_f;
-    int8_t no_status = 0;
-    int32_t no_views = 0;
-    msg.point_id = &no_id, msg.xyz = &no_row, msg.err_px2 = no_f, msg.status = &no_status;
-    msg.views = &no_views, msg.covariance = &no_frow, msg.sigma_px = no_f;
+    EmptyArrays none;
+    msg.point_id = &none.id, msg.xyz = &none.xyz_row, msg.err_px2 = none.f;
+    msg.status = &none.status, msg.views = &none.views, msg.covariance = &none.f_row;
+    msg.sigma_px = none.f;
     thread_local std::vector<double *> rows;
     thread_local std::vector<float *> cov_rows;
     thread_local std::vector<float> cov6, sig;
@@ -147,17 +159,12 @@ bool usable_mask(uint32_t m, size_t nc)
 
 void encode(optri_points3d_t msg, std::vector<uint8_t> *out)
 {
-    /* lcm_coretypes.h copies int8 arrays with memcpy, and memcpy from NULL
-     * is undefined even for zero bytes: empty arrays get a valid address. */
-    int64_t no_id = 0;
-    double no_xyz[3] = {0, 0, 0}, *no_row = no_xyz;
-    float no_err = 0;
-    int8_t no_status = 0;
+    EmptyArrays none;
     if (msg.num_points == 0) {
-        msg.point_id = &no_id;
-        msg.xyz = &no_row;
-        msg.err_px2 = &no_err;
-        msg.status = &no_status;
+        msg.point_id = &none.id;
+        msg.xyz = &none.xyz_row;
+        msg.err_px2 = none.f;
+        msg.status = &none.status;
     }
     int size = optri_points3d_t_encoded_size(&msg);
     out->resize((size_t)size);
@@ -189,6 +196,21 @@ void count_status(int8_t st, Outcome *o)
         o->points_flagged++;
     else
         o->points_failed++;
+}
+
+/* The statistics of a job answered MESSAGE_OK, of either type (check()
+ * keeps both types' seq in view.seq). */
+Outcome ok_outcome(const Job &job, int32_t latency_us)
+{
+    Outcome o;
+    o.message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
+    o.seq_known = true;
+    o.seq = job.check.view.seq;
+    o.num_points = (int32_t)job.n;
+    o.latency_us = latency_us;
+    for (size_t i = 0; i < job.n; ++i)
+        count_status(job.status[i], &o);
+    return o;
 }
 
 } // namespace
@@ -444,18 +466,11 @@ void Handler::finish(Job *job, int64_t out_seq, int64_t now, std::vector<uint8_t
         return;
     }
     const size_t n = job->n;
+    const int32_t lat = latency(job->recv_utime, now);
     if (job->check.tracks) {
-        const int32_t lat = latency(job->recv_utime, now);
         encode_tracks(job->check, job, out_seq, OPTRI_POINTS3D_T_MESSAGE_OK, std::string(), lat,
                       config_.daemon_id, out);
-        *outcome = Outcome();
-        outcome->message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
-        outcome->seq_known = true;
-        outcome->seq = job->check.tview.seq;
-        outcome->num_points = (int32_t)n;
-        outcome->latency_us = lat;
-        for (size_t i = 0; i < n; ++i)
-            count_status(job->status[i], outcome);
+        *outcome = ok_outcome(*job, lat);
         return;
     }
     /* lcm-gen's C type wants a row pointer per point for xyz[n][3]. */
@@ -472,19 +487,11 @@ void Handler::finish(Job *job, int64_t out_seq, int64_t now, std::vector<uint8_t
     msg.err_px2 = job->err_px2.data();
     msg.status = job->status.data();
     msg.message_status = OPTRI_POINTS3D_T_MESSAGE_OK;
-    msg.latency_us = latency(job->recv_utime, now);
+    msg.latency_us = lat;
     msg.detail = const_cast<char *>("");
     msg.daemon = const_cast<char *>(config_.daemon_id.c_str());
     encode(msg, out);
-
-    *outcome = Outcome();
-    outcome->message_status = msg.message_status;
-    outcome->seq_known = true;
-    outcome->seq = msg.seq;
-    outcome->num_points = msg.num_points;
-    outcome->latency_us = msg.latency_us;
-    for (size_t i = 0; i < n; ++i)
-        count_status(job->status[i], outcome);
+    *outcome = ok_outcome(*job, lat);
 }
 
 void Handler::handle(const Request &req, int64_t out_seq, std::vector<uint8_t> *out,
