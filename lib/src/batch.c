@@ -65,8 +65,8 @@ static void run_lean(const job_t *j, size_t i)
         o->rejected[i] = pt.rejected;
     if (o->covariance || o->sigma_px) {
         double V[3][3], sigma = NAN;
-        optri_point_covariance(j->rig, pt.X_world, pt.views, pt.err_px2, j->opt->sigma_px, V,
-                               &sigma);
+        optri_point_covariance(j->rig, pt.X_world, pt.views, pt.err_px2, pt.status,
+                               j->opt->sigma_px, V, &sigma);
         if (o->covariance)
             for (int r = 0; r < 3; ++r)
                 for (int c = 0; c < 3; ++c)

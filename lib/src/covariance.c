@@ -20,6 +20,7 @@
 #include <math.h>
 
 #include "dense.h"
+#include "point_status.h"
 
 optri_status_t optri_covariance(int n, const double P_pix[][3][4], const int idx[],
                                 const double X[3], double sigma2, double V[3][3])
@@ -71,9 +72,16 @@ optri_status_t optri_covariance(int n, const double P_pix[][3][4], const int idx
     return OPTRI_OK;
 }
 
+static void fill_nan(double V[3][3])
+{
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            V[i][j] = NAN;
+}
+
 optri_status_t optri_point_covariance(const optri_rig_t *rig, const double X_world[3],
-                                      uint32_t views, double err_px2, double sigma_px,
-                                      double V[3][3], double *sigma_used)
+                                      uint32_t views, double err_px2, optri_status_t status,
+                                      double sigma_px, double V[3][3], double *sigma_used)
 {
     int idx[OPTRI_MAX_VIEWS], n = 0;
     for (int k = 0; k < rig->n_views; ++k)
@@ -81,12 +89,17 @@ optri_status_t optri_point_covariance(const optri_rig_t *rig, const double X_wor
             idx[n++] = k;
     if (sigma_used)
         *sigma_used = NAN;
-    if (n < 2) {
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-                V[i][j] = NAN;
+    fill_nan(V);
+    /* No point, or one the data do not determine (point_status.c decides
+     * which): its X is one point of a line or the camera centre, and the
+     * Jacobian there can be well conditioned -- a tiny covariance would
+     * claim a certainty the data do not give. */
+    if (status < 0)
+        return status;
+    if (!optri_status_determined(status))
+        return OPTRI_DEGENERATE;
+    if (n < 2)
         return OPTRI_ERR_SIZE;
-    }
     /* The caller's sigma, or the point's own: err_px2 / (2n - 3) is
      * unbiased for chi-squared residuals with 2n - 3 degrees of freedom. */
     const double s2 = sigma_px > 0.0 ? sigma_px * sigma_px : err_px2 / (double)(2 * n - 3);
@@ -103,16 +116,17 @@ optri_status_t optri_rig_covariance(const optri_rig_t *rig, const optri_result_t
         return OPTRI_ERR_NULL;
     if (sigma_used)
         *sigma_used = NAN;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-            V[i][j] = NAN;
+    fill_nan(V);
     if (rig->failed < 0)
         return rig->failed;
-    if (!(sigma_px >= 0.0) || !isfinite(sigma_px))
+    /* The one rule for sigma: the option's. */
+    optri_options_t o = optri_options_default();
+    o.sigma_px = sigma_px;
+    if (optri_options_check(&o) != OPTRI_OPTION_NONE)
         return OPTRI_ERR_OPTION;
     if (rig->n_views < 2 || rig->n_views > OPTRI_MAX_VIEWS ||
         (rig->n_views < 32 && (res->views >> rig->n_views)))
         return OPTRI_ERR_SIZE;
-    return optri_point_covariance(rig, res->X_world, res->views, res->err_px2, sigma_px, V,
-                                  sigma_used);
+    return optri_point_covariance(rig, res->X_world, res->views, res->err_px2, res->status,
+                                  sigma_px, V, sigma_used);
 }

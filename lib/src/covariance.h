@@ -24,13 +24,15 @@ optri_status_t optri_covariance(int n, const double P_pix[][3][4], const int idx
 
 /*
  * The covariance of a finished point seen in `views` (a bit mask of rig
- * views) with error err_px2: sigma_px > 0 as given, else estimated as
- * sqrt(err_px2 / (2n - 3)).  *sigma_used (may be NULL) gets the sigma, NaN
- * unless OPTRI_OK.  Returns as optri_covariance(), or OPTRI_ERR_SIZE for
- * fewer than two views.
+ * views) with error err_px2 and status `status`: sigma_px > 0 as given,
+ * else estimated as sqrt(err_px2 / (2n - 3)).  *sigma_used (may be NULL)
+ * gets the sigma, NaN unless OPTRI_OK.  Returns `status` when it is a
+ * caller error, OPTRI_DEGENERATE when the status says the data do not
+ * determine the point (optri_status_determined()), OPTRI_ERR_SIZE for
+ * fewer than two views, else as optri_covariance().
  */
 optri_status_t optri_point_covariance(const optri_rig_t *rig, const double X_world[3],
-                                      uint32_t views, double err_px2, double sigma_px,
-                                      double V[3][3], double *sigma_used);
+                                      uint32_t views, double err_px2, optri_status_t status,
+                                      double sigma_px, double V[3][3], double *sigma_used);
 
 #endif

@@ -46,7 +46,8 @@ optri_option_t optri_options_check(const optri_options_t *o)
         return OPTRI_OPTION_TOL;
     if (o->n_threads < 0 || o->n_threads > OPTRI_MAX_THREADS)
         return OPTRI_OPTION_N_THREADS;
-    if (!(o->sigma_px >= 0.0) || !isfinite(o->sigma_px))
+    /* Written so that NaN fails. */
+    if (!(o->sigma_px == 0.0 || (o->sigma_px >= OPTRI_SIGMA_MIN && o->sigma_px <= OPTRI_SIGMA_MAX)))
         return OPTRI_OPTION_SIGMA_PX;
     if (o->robust != OPTRI_ROBUST_OFF && o->robust != OPTRI_ROBUST_PX &&
         o->robust != OPTRI_ROBUST_CHI2)
@@ -116,7 +117,8 @@ const char *optri_option_rule(optri_option_t field)
     case OPTRI_OPTION_N_THREADS:
         return "must be a whole number from 0 to " OPTRI_STR(OPTRI_MAX_THREADS) " (0: one per CPU)";
     case OPTRI_OPTION_SIGMA_PX:
-        return "must be finite and >= 0 (0: estimated from each point's residual)";
+        return "must be 0 (estimated from each point's residual) or from " OPTRI_STR(
+            OPTRI_SIGMA_MIN) " to " OPTRI_STR(OPTRI_SIGMA_MAX) " pixels";
     case OPTRI_OPTION_F0:
         return "must be from " OPTRI_STR(OPTRI_F0_MIN) " to " OPTRI_STR(
             OPTRI_F0_MAX) " (about the image size in pixels)";

@@ -75,6 +75,11 @@ optri_status_t optri_robust_status(optri_status_t solved, optri_inliers_t inlier
     return solved == OPTRI_DEGENERATE ? OPTRI_DEGENERATE : OPTRI_NO_INLIERS;
 }
 
+int optri_status_determined(optri_status_t st)
+{
+    return st >= 0 && st != OPTRI_DEGENERATE;
+}
+
 optri_status_t optri_cheirality(int n, const double P[][3][4], const double sign[],
                                 const double Xh[4])
 {

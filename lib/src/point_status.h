@@ -116,6 +116,16 @@ typedef enum optri_inliers {
 optri_status_t optri_robust_status(optri_status_t solved, optri_inliers_t inliers);
 
 /*
+ * Whether a point of status st is one its data determine, and so one that
+ * has a covariance: a point was found (st >= 0) and its status is not
+ * OPTRI_DEGENERATE -- the verdict of optri_point_status() for a point
+ * optri_point_determined() refuses, or at infinity, on a principal plane.
+ * Not-converged and behind-camera points are determined: their covariance
+ * is that of the point returned.
+ */
+int optri_status_determined(optri_status_t st);
+
+/*
  * The cheirality verdict of Xh alone: step 4 of optri_point_status() on
  * optri_depth_votes() (lib/doc/math.md, "Cheirality").  Any n.
  */

@@ -43,6 +43,8 @@ set(_cli_cases
   lone_nan_and_single_views_are_bad_input
   covariance_columns_are_the_kcr_bound
   robust_leaves_out_the_wrong_view_and_names_it
+  sigma_outside_its_range_is_a_usage_error_and_zero_estimates
+  track_in_two_views_of_one_centre_has_nan_covariance
   house_every_observed_view_optimal_not_above_linear
   missing_points_file_exits_2_naming_it
   write_error_exits_1

@@ -622,7 +622,8 @@ t_covariance_columns_are_the_kcr_bound() {
     expect_usage_error "--sigma without --covariance" triangulate $(cams 5) --sigma 1 n5.txt
     # shellcheck disable=SC2046
     expect_usage_error "--sigma negative" triangulate $(cams 5) --covariance --sigma -1 n5.txt
-    grep -q "sigma must be finite and >= 0" err.txt || fail "the rule is not quoted: $(cat err.txt)"
+    grep -q "sigma must be 0 (estimated from each point's residual) or from 1e-6 to 1e6 pixels" err.txt ||
+        fail "the rule is not quoted: $(cat err.txt)"
     # shellcheck disable=SC2046
     expect_usage_error "--sigma nan" triangulate $(cams 5) --covariance --sigma nan n5.txt
 }
@@ -672,6 +673,51 @@ t_robust_leaves_out_the_wrong_view_and_names_it() {
     expect_usage_error "--max-rejected alone" triangulate $(cams 6) --max-rejected 1 n6.txt
     # shellcheck disable=SC2046
     expect_usage_error "both rules" triangulate $(cams 6) --robust 3 --robust-sigma 1 n6.txt
+}
+
+# Issue 21, points 2 and 3: sigma has the core's range, the same on every
+# face; 0 is "estimate", as no --sigma (and as Python's sigma=0).
+t_sigma_outside_its_range_is_a_usage_error_and_zero_estimates() {
+    awk -v dir=. -v n=10 -v views=4 -f "$SRC/scene.awk" || fail "scene.awk failed"
+    noisy pts4.txt n4.txt
+    for s in 1e-300 1e300 inf 1e-7 2e6; do
+        # shellcheck disable=SC2046
+        expect_usage_error "--sigma $s" triangulate $(cams 4) --covariance --sigma $s n4.txt
+        grep -q "from 1e-6 to 1e6 pixels" err.txt || fail "--sigma $s: $(cat err.txt)"
+    done
+    # shellcheck disable=SC2046
+    run a.csv err.txt triangulate $(cams 4) --covariance --sigma 0 n4.txt
+    expect_rc 0 "--sigma 0"
+    # shellcheck disable=SC2046
+    run b.csv err.txt triangulate $(cams 4) --covariance n4.txt
+    cmp -s a.csv b.csv || fail "--sigma 0 is not the estimate"
+    for s in 1e-6 1e6; do
+        # shellcheck disable=SC2046
+        run c.csv err.txt triangulate $(cams 4) --covariance --sigma $s n4.txt
+        expect_rc 0 "--sigma $s"
+        check_kcr $s n4.txt c.csv 4 cam0.P cam1.P cam2.P cam3.P || fail "--sigma $s: not sigma^2 (sum A^T A)^-1"
+    done
+}
+
+# Issue 21, point 1: a track seen only in two views of one centre (cameras
+# 0 and 1 differ in focal length only) is degenerate, and its covariance
+# columns are nan; a track of views 0, 2, 3 has a finite one.
+t_track_in_two_views_of_one_centre_has_nan_covariance() {
+    printf '600 0 500 2500\n0 600 500 2500\n0 0 1 5\n' >c0.P
+    printf '800 0 500 2500\n0 800 500 2500\n0 0 1 5\n' >c1.P
+    printf '600 0 500 100\n0 600 500 2500\n0 0 1 5\n' >c2.P
+    printf '600 0 500 4900\n0 600 500 1900\n0 0 1 5\n' >c3.P
+    printf '522.5 488.6 529.2 485.5 * * * *\n522.3 488.9 * * 77.9 488.7 966.5 377.9\n' >t.txt
+    for s in "" "--sigma 0.5"; do
+        # shellcheck disable=SC2086
+        run o.csv err.txt triangulate -c c0.P -c c1.P -c c2.P -c c3.P --covariance $s t.txt
+        expect_rc 0 "--covariance $s"
+        [ "$(awk -F, 'NR > 1 { printf "%s ", $6 }' o.csv)" = "degenerate ok " ] ||
+            fail "statuses $(awk -F, 'NR > 1 { printf "%s ", $6 }' o.csv)"
+        awk -F, 'NR == 2 { for (m = 15; m <= 20; m++) if ($m != "nan") exit 1 }
+                 NR == 3 { for (m = 15; m <= 20; m++) if ($m == "nan") exit 1 }' o.csv ||
+            fail "covariance $s: $(sed -n 2,3p o.csv)"
+    done
 }
 
 t_house_every_observed_view_optimal_not_above_linear() {

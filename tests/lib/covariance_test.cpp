@@ -216,6 +216,119 @@ START_TEST(rig_covariance_of_a_result_matches_the_batch_and_refuses_bad_input)
 }
 END_TEST
 
+/* Issue 21, point 1: a track seen only in two views that share one centre
+ * (in a four-view rig whose other views would fix it) is degenerate, its X
+ * that centre.  Its Jacobian there is well conditioned, so the formula
+ * gave a covariance of trace ~1e-15: a near-exact point.  The status is
+ * the verdict, and the covariance follows it: NaN, and a non-OK return, in
+ * the single-point form and in the lean batch, sigma given or estimated. */
+START_TEST(track_in_two_views_of_one_centre_has_nan_covariance_and_degenerate_return)
+{
+    if (OPTRI_MAX_VIEWS < 4)
+        return;
+    const Intrinsics in;
+    const Eigen::Vector3d up(0, 1, 0), C0(0, 0, -5);
+    std::vector<Mat34> P = {
+        look_at_camera(in, C0, Eigen::Vector3d(0, 0, 0), up),
+        look_at_camera(in, C0, Eigen::Vector3d(0.3, 0.1, 0), up), // same centre, turned
+        look_at_camera(in, Eigen::Vector3d(4, 0, -3), Eigen::Vector3d(0, 0, 0), up),
+        look_at_camera(in, Eigen::Vector3d(-4, 1, -3), Eigen::Vector3d(0, 0, 0), up)};
+    optri_status_t st;
+    const optri_rig_t rig = make_rig(P, OPTRI_DEFAULT_F0, &st);
+    // optri_rig_init() says two centres coincide; the rig serves four views.
+    ck_assert_int_eq(st, OPTRI_DEGENERATE);
+    ck_assert_int_eq(optri_rig_supports(&rig, OPTRI_METHOD_OPTIMAL), OPTRI_OK);
+    Rng rng(2101);
+    const Eigen::Vector3d Xt(0.2, -0.1, 0.4);
+    Points2 x = noisy_projections(rng, P, Xt, 0.5);
+    x[2] = x[3] = Eigen::Vector2d(NAN, NAN);
+    const optri_result_t r = triangulate(rig, optri_options_default(), x);
+    ck_assert_msg(r.status == OPTRI_DEGENERATE, "status %s", optri_status_str(r.status));
+    for (double sigma : {0.5, 0.0}) {
+        double V[3][3], s = 1.0;
+        ck_assert_int_eq(optri_rig_covariance(&rig, &r, sigma, V, &s), OPTRI_DEGENERATE);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                ck_assert_msg(std::isnan(V[i][j]), "sigma %g: V[%d][%d] = %g", sigma, i, j,
+                              V[i][j]);
+        ck_assert(std::isnan(s));
+
+        double X[3], E, Vb[3][3], sb = 1.0;
+        optri_status_t S;
+        optri_points_out_t out = {};
+        out.X_world = &X;
+        out.err_px2 = &E;
+        out.status = &S;
+        out.covariance = &Vb;
+        out.sigma_px = &sb;
+        optri_options_t opt = optri_options_default();
+        opt.sigma_px = sigma;
+        double xa[4][2];
+        to_array(x, xa);
+        ck_assert_int_eq(optri_rig_triangulate_points(&rig, &opt, 1, xa, nullptr, &out), OPTRI_OK);
+        ck_assert_int_eq(S, OPTRI_DEGENERATE);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                ck_assert_msg(std::isnan(Vb[i][j]), "lean batch, sigma %g: V[%d][%d] = %g",
+                              sigma, i, j, Vb[i][j]);
+        ck_assert(std::isnan(sb));
+    }
+    // The same track with a third view is determined, and has a covariance.
+    Points2 x3 = noisy_projections(rng, P, Xt, 0.5);
+    x3[3] = Eigen::Vector2d(NAN, NAN);
+    const optri_result_t r3 = triangulate(rig, optri_options_default(), x3);
+    ck_assert_int_eq(r3.status, OPTRI_OK);
+    double V[3][3];
+    ck_assert_int_eq(optri_rig_covariance(&rig, &r3, 0.5, V, nullptr), OPTRI_OK);
+    ck_assert(V[0][0] > 0.0);
+}
+END_TEST
+
+/* Issue 21, point 2: sigma = 1e-300 gave a covariance of exactly 0 (sigma^2
+ * underflows), sigma = 1e300 NaN (it overflows).  sigma has a range,
+ * refused by name outside it; across it the covariance is sigma^2 times
+ * the one of sigma = 1 (Eigen's, here), finite and positive at both ends. */
+START_TEST(sigma_outside_its_range_is_refused_and_inside_it_scales_as_its_square)
+{
+    Rng rng(2102);
+    const Config c = random_config(rng, OPTRI_MAX_VIEWS < 4 ? OPTRI_MAX_VIEWS : 4, Family::generic);
+    optri_status_t st;
+    const optri_rig_t rig = make_rig(c.P, OPTRI_DEFAULT_F0, &st);
+    const optri_result_t r = triangulate(rig, optri_options_default(), c.x);
+    ck_assert(st == OPTRI_OK && r.status == OPTRI_OK);
+    const Eigen::Matrix3d ref1 = kcr(c.P, result_point(r), 1.0);
+    double xa[OPTRI_MAX_VIEWS][2];
+    to_array(c.x, xa);
+    for (double sigma : {OPTRI_SIGMA_MIN, 1e-3, 1.0, 1e3, OPTRI_SIGMA_MAX}) {
+        double V[3][3], s;
+        ck_assert_int_eq(optri_rig_covariance(&rig, &r, sigma, V, &s), OPTRI_OK);
+        ck_assert(s == sigma);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                ck_assert_msg(std::isfinite(V[i][j]) &&
+                                  close(V[i][j], sigma * sigma * ref1(i, j), 1e-9,
+                                        1e-12 * sigma * sigma * ref1.norm()),
+                              "sigma %g: V[%d][%d] = %.17g, want %.17g", sigma, i, j, V[i][j],
+                              sigma * sigma * ref1(i, j));
+        ck_assert(V[0][0] > 0.0 && V[1][1] > 0.0 && V[2][2] > 0.0);
+    }
+    for (double sigma : {1e-300, 1e300, -1.0, static_cast<double>(INFINITY), 1e-7, 2e6}) {
+        double V[3][3], s = 1.0;
+        ck_assert_msg(optri_rig_covariance(&rig, &r, sigma, V, &s) == OPTRI_ERR_OPTION,
+                      "sigma %g accepted", sigma);
+        ck_assert(std::isnan(V[0][0]) && std::isnan(s));
+        optri_options_t opt = optri_options_default();
+        opt.sigma_px = sigma;
+        ck_assert_int_eq(optri_options_check(&opt), OPTRI_OPTION_SIGMA_PX);
+        double X[3];
+        optri_points_out_t out = {};
+        out.X_world = &X;
+        ck_assert_int_eq(optri_rig_triangulate_points(&rig, &opt, 1, xa, nullptr, &out),
+                         OPTRI_ERR_OPTION);
+    }
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("covariance");
@@ -223,6 +336,8 @@ int main(void)
     tcase_add_test(tc, n_view_error_is_chi_squared_with_2n_minus_3_degrees_of_freedom);
     tcase_add_test(tc, covariance_is_honest_with_the_true_and_the_estimated_sigma);
     tcase_add_test(tc, rig_covariance_of_a_result_matches_the_batch_and_refuses_bad_input);
+    tcase_add_test(tc, track_in_two_views_of_one_centre_has_nan_covariance_and_degenerate_return);
+    tcase_add_test(tc, sigma_outside_its_range_is_refused_and_inside_it_scales_as_its_square);
     suite_add_tcase(s, tc);
     return run_suite(s);
 }

@@ -68,6 +68,18 @@ std::vector<Case> cases()
     add("sigma_px -1", OPTRI_OPTION_SIGMA_PX, [](optri_options_t &o) { o.sigma_px = -1.0; });
     add("sigma_px NaN", OPTRI_OPTION_SIGMA_PX, [](optri_options_t &o) { o.sigma_px = kNaN; });
     add("sigma_px Inf", OPTRI_OPTION_SIGMA_PX, [](optri_options_t &o) { o.sigma_px = kInf; });
+    add("sigma_px 1e-300 (its square underflows)", OPTRI_OPTION_SIGMA_PX,
+        [](optri_options_t &o) { o.sigma_px = 1e-300; });
+    add("sigma_px 1e300 (its square overflows)", OPTRI_OPTION_SIGMA_PX,
+        [](optri_options_t &o) { o.sigma_px = 1e300; });
+    add("sigma_px just below its range", OPTRI_OPTION_SIGMA_PX,
+        [](optri_options_t &o) { o.sigma_px = OPTRI_SIGMA_MIN * (1.0 - 1e-15); });
+    add("sigma_px just above its range", OPTRI_OPTION_SIGMA_PX,
+        [](optri_options_t &o) { o.sigma_px = OPTRI_SIGMA_MAX * (1.0 + 1e-15); });
+    add("sigma_px at the bottom of its range", OPTRI_OPTION_NONE,
+        [](optri_options_t &o) { o.sigma_px = OPTRI_SIGMA_MIN; });
+    add("sigma_px at the top of its range", OPTRI_OPTION_NONE,
+        [](optri_options_t &o) { o.sigma_px = OPTRI_SIGMA_MAX; });
     // Two bad fields: the first in the enum's order is named.
     add("bad solver and tol", OPTRI_OPTION_SOLVER, [](optri_options_t &o) {
         o.solver = static_cast<optri_solver_t>(9);

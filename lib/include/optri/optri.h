@@ -145,8 +145,9 @@ typedef struct optri_options {
     int n_threads;
     /* The pixel noise for the covariance of a point (optri_rig_covariance(),
      * optri_points_out_t.covariance): the standard deviation of each image
-     * coordinate, in pixels.  0 (the default): estimated for each point
-     * from its own residual, sigma^2 = err_px2 / (2n - 3) for n views. */
+     * coordinate, in pixels, 0 or from OPTRI_SIGMA_MIN to OPTRI_SIGMA_MAX.
+     * 0 (the default): estimated for each point from its own residual,
+     * sigma^2 = err_px2 / (2n - 3) for n views. */
     double sigma_px;
     /* Robust tracks (optri_robust_t): the rule, default OPTRI_ROBUST_OFF. */
     optri_robust_t robust;
@@ -201,6 +202,16 @@ OPTRI_API optri_option_t optri_options_check(const optri_options_t *opt);
  * (lib/doc/math.md, "Coordinates and scale"). */
 #define OPTRI_F0_MIN 1e-6
 #define OPTRI_F0_MAX 1e9
+
+/* The range of a given sigma_px (pixels), ends included; 0 is the other
+ * valid value (estimate it).  The covariance is sigma^2 times the inverse
+ * of the rays' information matrix: across this range sigma^2 (1e-12 to
+ * 1e12 px^2) neither underflows to a covariance of 0, a claim of certainty
+ * (sigma = 1e-300), nor overflows to Inf or NaN (sigma = 1e300), for any
+ * point whose covariance is finite at all.  Keypoint noise below a
+ * micro-pixel or above a million pixels is no measurement. */
+#define OPTRI_SIGMA_MIN 1e-6
+#define OPTRI_SIGMA_MAX 1e6
 
 /* OPTRI_OPTION_NONE when f0 is a valid scale constant (finite, from
  * OPTRI_F0_MIN to OPTRI_F0_MAX), else OPTRI_OPTION_F0 (the rule
@@ -468,10 +479,12 @@ typedef struct optri_points_out {
     /* First-order covariance of X_world (world units^2): the KCR bound,
      * sigma^2 (sum_k A_k^T A_k)^-1 over the observed views, A_k the 2 x 3
      * Jacobian of view k's pixel projection at the point; NaN where the
-     * point has none (at infinity, parallel rays, caller errors). */
+     * point has none: status OPTRI_DEGENERATE (the data do not determine
+     * it), caller errors, a point the Jacobian cannot invert. */
     double (*covariance)[3][3];
     /* The sigma each covariance used, pixels: opt->sigma_px when that is
-     * > 0, else the point's own estimate sqrt(err_px2 / (2n - 3)). */
+     * > 0, else the point's own estimate sqrt(err_px2 / (2n - 3)); NaN
+     * where the covariance is. */
     double *sigma_px;
     /* The views the outlier rule left out of each point (opt->robust; last,
      * so that initialisers written before it still fill the fields above). */
@@ -507,15 +520,20 @@ OPTRI_API optri_status_t optri_rig_triangulate_points(const optri_rig_t *rig,
  * The first-order covariance of a triangulated point (see
  * optri_points_out_t.covariance), for a result of optri_rig_triangulate().
  *
- * @param[in]  sigma_px    pixel noise (> 0), or 0 to estimate it from the
- *                         point's residual: sqrt(err_px2 / (2n - 3)).
+ * @param[in]  sigma_px    pixel noise (OPTRI_SIGMA_MIN .. OPTRI_SIGMA_MAX),
+ *                         or 0 to estimate it from the point's residual:
+ *                         sqrt(err_px2 / (2n - 3)).
  * @param[out] V           3 x 3, world units^2 (NaN unless OPTRI_OK).
  * @param[out] sigma_used  the sigma used, pixels (may be NULL).
- * @return OPTRI_OK; OPTRI_ERR_NULL; OPTRI_ERR_OPTION (sigma_px < 0 or not
- *         finite); OPTRI_ERR_SIZE (res->views is not a set of two or more
- *         of the rig's views); OPTRI_DEGENERATE (the point is not finite
- *         or its rays are parallel: no finite covariance); on a rig
- *         optri_rig_init() refused, its error (rig->failed).
+ * @return OPTRI_OK; OPTRI_ERR_NULL; OPTRI_ERR_OPTION (sigma_px is what
+ *         optri_options_check() refuses as the option sigma_px);
+ *         OPTRI_ERR_SIZE (res->views is not a set of two or more of the
+ *         rig's views); res->status when it is a caller error (no point);
+ *         OPTRI_DEGENERATE when res->status is OPTRI_DEGENERATE (the data
+ *         do not determine the point: a covariance would claim a
+ *         certainty it lacks), or the point is not finite or its rays are
+ *         parallel (no finite covariance); on a rig optri_rig_init()
+ *         refused, its error (rig->failed).
  */
 OPTRI_API optri_status_t optri_rig_covariance(const optri_rig_t *rig, const optri_result_t *res,
                                               double sigma_px, double V[3][3], double *sigma_used);
