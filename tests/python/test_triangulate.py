@@ -387,12 +387,64 @@ def test_covariance_is_the_kcr_bound_with_the_given_or_the_estimated_sigma(rng):
     assert est.sigma_estimated
     np.testing.assert_allclose(est.sigma_px, np.sqrt(est.err_px2 / (2 * 5 - 3)), rtol=1e-12)
     np.testing.assert_allclose(est.covariance, kcr(Ps, est.points, est.sigma_px), rtol=1e-9)
-    for bad, exc in ((-1.0, ValueError), (0.0, ValueError), (np.inf, ValueError),
-                     ("1", TypeError)):
+    for bad, exc in ((-1.0, ValueError), (np.inf, ValueError), (1e-300, ValueError),
+                     (1e300, ValueError), (np.nan, ValueError), ("1", TypeError)):
         with pytest.raises(exc, match="sigma"):
             optri.triangulate(Ps, xs, covariance=True, sigma=bad)
     with pytest.raises(TypeError, match="covariance"):
         optri.triangulate(Ps, xs, covariance="yes")
+
+
+def test_sigma_follows_the_core_rule_as_the_cli_does(rng):
+    # Issue 21, point 3: sigma = 0 means "estimate" (as --sigma 0), a sigma
+    # without covariance=True is refused (as --sigma without --covariance),
+    # and the message for a refused sigma is the core's rule, which names
+    # the range and does not offer a value it refuses.
+    Ps, draw = ring_rig(4, rng)
+    X = draw(50)
+    xs = noisy_views(Ps, X, 1.0, rng)
+    est = optri.triangulate(Ps, xs, covariance=True)
+    zero = optri.triangulate(Ps, xs, covariance=True, sigma=0)
+    assert zero.sigma_estimated
+    np.testing.assert_array_equal(zero.covariance, est.covariance)
+    np.testing.assert_array_equal(zero.sigma_px, est.sigma_px)
+    with pytest.raises(ValueError, match="sigma .* covariance=True, which is not given"):
+        optri.triangulate(Ps, xs, sigma=0.5)
+    with pytest.raises(ValueError) as e:
+        optri.triangulate(Ps, xs, covariance=True, sigma=np.inf)
+    assert str(e.value) == ("sigma must be 0 (estimated from each point's residual) or from "
+                            "1e-6 to 1e6 pixels, got inf")
+    assert (optri.SIGMA_MIN, optri.SIGMA_MAX) == (1e-6, 1e6)
+    # Across the range the covariance is sigma^2 times numpy's KCR bound at sigma 1.
+    for sigma in (optri.SIGMA_MIN, 1.0, optri.SIGMA_MAX):
+        res = optri.triangulate(Ps, xs, covariance=True, sigma=sigma)
+        assert np.isfinite(res.covariance).all() and (res.covariance[:, 0, 0] > 0).all()
+        np.testing.assert_allclose(res.covariance, kcr(Ps, res.points, sigma), rtol=1e-9)
+
+
+def test_track_in_two_views_of_one_centre_has_nan_covariance(rng):
+    # Issue 21, point 1: two views sharing one centre fix no point; the
+    # status says degenerate and the covariance is NaN, sigma given or not.
+    def cam(C, target):
+        z = np.asarray(target, float) - C
+        z /= np.linalg.norm(z)
+        x = np.cross((0, 1, 0), z)
+        x /= np.linalg.norm(x)
+        R = np.vstack([x, np.cross(z, x), z])
+        K = np.array([[600.0, 0, 500], [0, 600, 500], [0, 0, 1]])
+        return K @ np.hstack([R, -R @ np.asarray(C, float).reshape(3, 1)])
+
+    C0 = np.array([0.0, 0, -5])
+    Ps = [cam(C0, (0, 0, 0)), cam(C0, (0.3, 0.1, 0)), cam(np.array([4.0, 0, -3]), (0, 0, 0)),
+          cam(np.array([-4.0, 1, -3]), (0, 0, 0))]
+    X = np.array([[0.2, -0.1, 0.4], [0.0, 0.1, 0.2]])
+    xs = noisy_views(Ps, X, 0.5, rng)
+    xs[2][0] = xs[3][0] = np.nan  # point 0: only the two views of one centre
+    for sigma in (0.5, None):
+        res = optri.triangulate(Ps, xs, covariance=True, sigma=sigma)
+        assert res.status[0] == Status.DEGENERATE and res.status[1] == Status.OK
+        assert np.isnan(res.covariance[0]).all() and np.isnan(res.sigma_px[0])
+        assert np.isfinite(res.covariance[1]).all()
 
 
 def test_covariance_is_honest_over_many_trials(rng):

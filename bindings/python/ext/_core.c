@@ -577,6 +577,8 @@ PyMODINIT_FUNC PyInit__core(void)
         return NULL;
     if (PyModule_AddIntConstant(m, "MAX_VIEWS", OPTRI_MAX_VIEWS) < 0 ||
         PyModule_AddObject(m, "DEFAULT_F0", PyFloat_FromDouble(OPTRI_DEFAULT_F0)) < 0 ||
+        PyModule_AddObject(m, "SIGMA_MIN", PyFloat_FromDouble(OPTRI_SIGMA_MIN)) < 0 ||
+        PyModule_AddObject(m, "SIGMA_MAX", PyFloat_FromDouble(OPTRI_SIGMA_MAX)) < 0 ||
         PyModule_AddObject(m, "VERSION",
                            Py_BuildValue("(iii)", OPTRI_VERSION_MAJOR, OPTRI_VERSION_MINOR,
                                          OPTRI_VERSION_PATCH)) < 0) {

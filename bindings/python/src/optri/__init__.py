@@ -26,12 +26,18 @@ from ._triangulate import TriangulationResult, method_max_views, triangulate
 MAX_VIEWS = _core.MAX_VIEWS
 #: The paper's scale constant, about the image size in pixels (OPTRI_DEFAULT_F0).
 DEFAULT_F0 = _core.DEFAULT_F0
+#: The range of a given sigma, pixels (OPTRI_SIGMA_MIN, OPTRI_SIGMA_MAX); 0 or
+#: None estimates it from each point's residual.
+SIGMA_MIN = _core.SIGMA_MIN
+SIGMA_MAX = _core.SIGMA_MAX
 
 __version__ = "%d.%d.%d" % _core.VERSION
 
 __all__ = [
     "DEFAULT_F0",
     "MAX_VIEWS",
+    "SIGMA_MAX",
+    "SIGMA_MIN",
     "Status",
     "TriangulationResult",
     "correctMatches",

@@ -137,9 +137,15 @@ def triangulate(
                  defaults (``_core.options_default()``).
         threads: worker threads of the batch, 0 for one per CPU; None for the
                  core's default (1).  The results do not depend on it.
-        covariance: also compute each point's covariance (``result.covariance``).
-        sigma:   the pixel noise for it (standard deviation of each coordinate);
-                 None: estimated for each point from its own residual.
+        covariance: also compute each point's covariance (``result.covariance``);
+                 NaN for a point whose status says the data do not determine
+                 it (``Status.DEGENERATE``) or that has no point.
+        sigma:   the pixel noise for it (standard deviation of each coordinate),
+                 the core's rule: 0 or None to estimate it for each point from
+                 its own residual, else from ``optri.SIGMA_MIN`` to
+                 ``optri.SIGMA_MAX`` (1e-6 to 1e6) pixels.  Only with
+                 ``covariance=True`` (as the CLI's --sigma only with
+                 --covariance).
         robust:  an outlier rule, in pixels: a view is an inlier when its own
                  reprojection error is at most this.  A point that fails is
                  answered from the largest set of its views that passes
@@ -203,6 +209,9 @@ def triangulate(
         rule = (_ROBUST_CHI2, _real(robust_sigma, "robust_sigma"))
     elif confidence is not None or max_rejected is not None:
         raise ValueError("confidence and max_rejected need robust or robust_sigma")
+    if sigma is not None and not covariance:
+        raise ValueError(f"sigma sets the pixel noise of covariance=True, which is not given "
+                         f"(got sigma={sigma!r})")
     return run(P, x, method, f0, solver, max_iterations, tol, threads,
                covariance=bool(covariance), sigma=sigma, rule=rule,
                confidence=confidence, max_rejected=max_rejected)
@@ -256,7 +265,7 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         names=names,
         fallback=True,
         covariance=covariance,
-        sigma=0.0 if sigma is None else _positive_sigma(sigma),
+        sigma=0.0 if sigma is None else _real(sigma, "sigma"),
         robust=_ROBUST_OFF if rule is None else rule[0],
         robust_px=0.0 if rule is None else rule[1],
         confidence=d["confidence"] if confidence is None else _real(confidence, "confidence"),
@@ -275,19 +284,9 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         views=views,
         covariance=cov,
         sigma_px=sig,
-        sigma_estimated=covariance and sigma is None,
+        sigma_estimated=bool(covariance) and (sigma is None or float(sigma) == 0.0),
         rejected=rejected,
     )
-
-
-def _positive_sigma(value):
-    """The caller's sigma: a number the core accepts and, since None (not 0)
-    asks for the estimate here, above 0."""
-    s = _real(value, "sigma")
-    if not s > 0:
-        raise ValueError(f"sigma must be > 0 pixels (None: estimated from each point's "
-                         f"residual), got {value!r}")
-    return s
 
 
 def method_max_views(method: str) -> int:
