@@ -425,6 +425,40 @@ START_TEST(empty_input_gives_empty_output)
 }
 END_TEST
 
+START_TEST(lone_nan_inf_and_single_views_are_refused_naming_the_point)
+{
+    // Issue 21, point 3: in the N-view form a (NaN, NaN) pair is a view the
+    // point lacks (partial_tracks_test); anything else non-finite is refused,
+    // and so is a point left with fewer than two views.
+    const Valid v = valid();
+    const std::vector<cv::Mat> P = {v.P1, v.P2, v.P1 + v.P2};
+    const std::vector<cv::Mat> x = {v.x1, v.x2, v.x2};
+    cv::Mat X;
+    auto with = [&](int k, int i, double u, double w) {
+        std::vector<cv::Mat> y;
+        for (const cv::Mat &m : x)
+            y.push_back(m.clone());
+        y[k].at<double>(0, i) = u;
+        y[k].at<double>(1, i) = w;
+        return y;
+    };
+    const std::vector<cv::Mat> lone = with(1, 2, 5.0, kNaN);
+    expect_error("lone NaN", cv::Error::StsBadArg, {"points2d[1]", "point 2", "both NaN"},
+                 [&] { optri::triangulatePoints(lone, P, X); });
+    const std::vector<cv::Mat> inf = with(2, 1, kInf, kNaN);
+    expect_error("Inf", cv::Error::StsBadArg, {"points2d[2]", "point 1"},
+                 [&] { optri::triangulatePoints(inf, P, X); });
+    std::vector<cv::Mat> one = with(1, 0, kNaN, kNaN);
+    one[2].at<double>(0, 0) = one[2].at<double>(1, 0) = kNaN;
+    expect_error("one view", cv::Error::StsBadSize, {"point 0", "fewer than two views"},
+                 [&] { optri::triangulatePoints(one, P, X); });
+    // The two-view form keeps cv::triangulatePoints' contract: no missing views.
+    const cv::Mat x2 = with(1, 2, kNaN, kNaN)[1];
+    expect_error("two-view form", cv::Error::StsBadArg, {"projPoints2", "point 2", "finite"},
+                 [&] { optri::triangulatePoints(v.P1, v.P2, v.x1, x2, X); });
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("opencv.bad_input");
@@ -442,6 +476,7 @@ int main(void)
     tcase_add_test(tc, correct_matches_refuses_bad_input);
     tcase_add_test(tc, undetermined_points_are_reported_not_thrown);
     tcase_add_test(tc, empty_input_gives_empty_output);
+    tcase_add_test(tc, lone_nan_inf_and_single_views_are_refused_naming_the_point);
     suite_add_tcase(s, tc);
     return run_suite(s);
 }

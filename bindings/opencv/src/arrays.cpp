@@ -4,7 +4,6 @@
  */
 #include "arrays.hpp"
 
-#include <cfloat>
 #include <cmath>
 #include <sstream>
 
@@ -44,7 +43,8 @@ std::string depthName(int depth)
 
 } // namespace
 
-Points readPoints(const cv::Mat &m, int type, const char *fn, const std::string &name)
+Points readPoints(const cv::Mat &m, int type, const char *fn, const std::string &name,
+                  bool nan_pairs)
 {
     const int depth = CV_MAT_DEPTH(type);
     const int cn = CV_MAT_CN(type);
@@ -107,11 +107,19 @@ Points readPoints(const cv::Mat &m, int type, const char *fn, const std::string 
     }
     rows.convertTo(p.xy, CV_64F);
 
-    cv::Point bad;
-    if (!cv::checkRange(p.xy, true, &bad, -DBL_MAX, DBL_MAX)) {
+    for (int i = 0; i < p.xy.cols; i++) {
+        const double x = p.xy(0, i), y = p.xy(1, i);
+        if (std::isfinite(x) && std::isfinite(y)) {
+            continue;
+        }
+        if (nan_pairs && std::isnan(x) && std::isnan(y)) {
+            continue; // the core's mark of a view the point lacks
+        }
         std::ostringstream s;
-        s << prefix(fn, name) << "point " << bad.x << " is (" << p.xy(0, bad.x) << ", "
-          << p.xy(1, bad.x) << "): coordinates must be finite (NaN or Inf found)";
+        s << prefix(fn, name) << "point " << i << " is (" << x << ", " << y << "): "
+          << (nan_pairs ? "coordinates must be finite, or both NaN for a view the point lacks "
+                          "(one NaN or an Inf found)"
+                        : "coordinates must be finite (NaN or Inf found)");
         CV_Error(cv::Error::StsBadArg, s.str());
     }
     return p;

@@ -42,8 +42,11 @@ struct Points {
 /* Read and check one point array.  m is the array's content, type its
  * declared type (InputArray::type(), which is right even for an empty
  * std::vector whose Mat is untyped).  Refuses integer and half-float depths,
- * Nx2, 3xN and other shapes, and NaN/Inf coordinates. */
-Points readPoints(const cv::Mat &m, int type, const char *fn, const std::string &name);
+ * Nx2, 3xN and other shapes, and NaN/Inf coordinates -- except, with
+ * nan_pairs, a (NaN, NaN) pair: the core's mark of a view the point lacks
+ * (the N-view form, as the C API, the CLI and Python read it). */
+Points readPoints(const cv::Mat &m, int type, const char *fn, const std::string &name,
+                  bool nan_pairs = false);
 
 /* Read and check one 3x4 CV_32F/CV_64F projection matrix into P. */
 void readCamera(const cv::Mat &m, const char *fn, const std::string &name, double P[3][4]);
@@ -129,6 +132,12 @@ void triangulateAll(const optri_rig_t &rig, const optri_options_t &opt,
         }
         for (size_t i = 0; i < m; i++) {
             const int col = static_cast<int>(start + i);
+            if (res[i].status == OPTRI_ERR_SIZE) {
+                CV_Error(cv::Error::StsBadSize,
+                         std::string(fn) + ": point " + std::to_string(col) +
+                             " is seen in fewer than two views (a (NaN, NaN) pair marks a view "
+                             "it lacks; it needs two others)");
+            }
             if (res[i].status < 0) {
                 throwStatus(res[i].status, fn, "point " + std::to_string(col));
             }

@@ -170,8 +170,8 @@ void nView(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_ma
     std::vector<Points> views;
     for (int k = 0; k < nv; k++) {
         point_names.push_back("points2d[" + std::to_string(k) + "]");
-        views.push_back(
-            detail::readPoints(points2d.getMat(k), points2d.type(k), kFn, point_names.back()));
+        views.push_back(detail::readPoints(points2d.getMat(k), points2d.type(k), kFn,
+                                           point_names.back(), true));
     }
     requireSameCount(views, point_names);
 

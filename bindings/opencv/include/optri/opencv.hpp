@@ -19,7 +19,9 @@
  *    matrices are refused with a message, never silently reinterpreted.
  *  - NaN or Inf in a point or a matrix, matrices that are not 3x4 or not of
  *    rank 3, and a different number of points per view all throw
- *    cv::Exception naming the argument (and the point index).
+ *    cv::Exception naming the argument (and the point index).  In the
+ *    N-view form a (NaN, NaN) pair is a view the point lacks, not an error
+ *    (as in the C API, the CLI and Python).
  *  - Empty input gives empty output (OpenCV throws).
  *  - The homogeneous output is of unit norm with w >= 0 (OpenCV's is of unit
  *    norm too, with either sign; its contract leaves the scale free, and code
@@ -160,7 +162,13 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray
  * @param[in]  points2d             one point array per view (std::vector<cv::Mat>,
  *                                  std::vector<std::vector<cv::Point2d>>, ...), each
  *                                  holding the same N points in any layout accepted
- *                                  by the two-view form.
+ *                                  by the two-view form.  A (NaN, NaN) pair marks a
+ *                                  view the point lacks (partial tracks, as in the
+ *                                  C API, the CLI and Python): the point is
+ *                                  triangulated from the views it has, at least two.
+ *                                  One NaN of a pair, or an Inf, throws StsBadArg;
+ *                                  fewer than two observed views StsBadSize, naming
+ *                                  the point.
  * @param[in]  projection_matrices  one 3x4 CV_32F/CV_64F matrix per view
  *                                  (std::vector<cv::Mat> or std::vector<cv::Matx34d>).
  * @param[out] points3d             3xN CV_64F Euclidean points.
