@@ -63,6 +63,8 @@ static void run_lean(const job_t *j, size_t i)
         o->views[i] = pt.views;
     if (o->rejected)
         o->rejected[i] = pt.rejected;
+    if (o->angle_deg)
+        o->angle_deg[i] = pt.angle_deg;
     if (o->covariance || o->sigma_px) {
         double V[3][3], sigma = NAN;
         optri_point_covariance(j->rig, pt.X_world, pt.views, pt.err_px2, pt.status,
@@ -191,6 +193,8 @@ static void fill_refused(const job_t *j)
                     o->covariance[i][r][c] = NAN;
         if (o->sigma_px)
             o->sigma_px[i] = NAN;
+        if (o->angle_deg)
+            o->angle_deg[i] = NAN;
     }
 }
 

@@ -78,6 +78,7 @@ void optri_point_fill_nan(optri_point_t *pt, optri_status_t st, int n_views, dou
     pt->status = st;
     pt->views = 0;
     pt->rejected = 0;
+    pt->angle_deg = NAN;
     if (x_corr)
         for (int k = 0; k < n_views; ++k)
             x_corr[k][0] = x_corr[k][1] = NAN;
@@ -94,6 +95,7 @@ void optri_result_fill_nan(optri_result_t *res, optri_status_t st, int from)
     res->status = st;
     res->views = 0;
     res->rejected = 0;
+    res->angle_deg = NAN;
 }
 
 void optri_result_from_point(const optri_point_t *pt, optri_result_t *res)
@@ -107,6 +109,54 @@ void optri_result_from_point(const optri_point_t *pt, optri_result_t *res)
     res->status = pt->status;
     res->views = pt->views;
     res->rejected = pt->rejected;
+    res->angle_deg = pt->angle_deg;
+}
+
+/* The largest angle (degrees) between two of the track's rays at Xh (unit
+ * norm, w >= 0), COLMAP's triangulation angle.  A view's ray runs from its
+ * centre C to the point: C_w X_xyz - X_w C_xyz up to the sign of C_w (for
+ * an affine camera, C_w = 0, the ray is the line of C_xyz, of either
+ * sense, and the angle with it is taken between lines).  A point at
+ * infinity (X_w = 0) gets 0: every ray is parallel to X_xyz.  A view whose
+ * centre is the point has no ray and is skipped; fewer than two rays give
+ * NaN.  The pair is chosen by the smallest cosine, and its angle computed
+ * by atan2 of sine and cosine, which keeps the digits of small angles. */
+static double ray_angle_deg(const optri_track_t *trk, const double Xh[4])
+{
+    double d[OPTRI_TRACK_VIEWS][3];
+    int affine[OPTRI_TRACK_VIEWS], m = 0;
+    for (int k = 0; k < trk->n; ++k) {
+        const double *C = trk->C[k];
+        const double s = C[3] < 0.0 ? -1.0 : 1.0;
+        double v[3], n2 = 0.0;
+        for (int c = 0; c < 3; ++c) {
+            v[c] = s * (C[3] * Xh[c] - Xh[3] * C[c]);
+            n2 += v[c] * v[c];
+        }
+        if (!(n2 > 0.0))
+            continue;
+        const double inv = 1.0 / sqrt(n2);
+        for (int c = 0; c < 3; ++c)
+            d[m][c] = v[c] * inv;
+        affine[m++] = C[3] == 0.0;
+    }
+    if (m < 2)
+        return NAN;
+    double best = 2.0;
+    int bi = 0, bj = 1;
+    for (int i = 0; i < m; ++i)
+        for (int j = i + 1; j < m; ++j) {
+            double c = d[i][0] * d[j][0] + d[i][1] * d[j][1] + d[i][2] * d[j][2];
+            if (affine[i] || affine[j])
+                c = fabs(c);
+            if (c < best)
+                best = c, bi = i, bj = j;
+        }
+    const double *a = d[bi], *b = d[bj];
+    const double x[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                         a[0] * b[1] - a[1] * b[0]};
+    const double sine = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    return atan2(sine, best) * (180.0 / 3.14159265358979323846);
 }
 
 /* A point whose distance from camera 0 exceeds 1 / OPTRI_MIN_PARALLAX
@@ -221,6 +271,7 @@ optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *t
         isfinite(pt->X_world[0]) && isfinite(pt->X_world[1]) && isfinite(pt->X_world[2]);
     if (!rig->projective)
         optri_depth_votes(n, trk->P, trk->depth_sign, Xh, &f.depths);
+    pt->angle_deg = rig->projective ? NAN : ray_angle_deg(trk, Xh);
     pt->status = optri_point_status(&f);
     pt->views = trk->views;
     pt->rejected = 0;

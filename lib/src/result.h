@@ -64,6 +64,7 @@ typedef struct optri_point {
     optri_status_t status;
     uint32_t views;
     uint32_t rejected; /* the views the outlier rule left out (robust.c) */
+    double angle_deg; /* optri_result_t.angle_deg */
 } optri_point_t;
 
 /* NaN in every output, no iterations, no views, status st; x_corr (NULL,

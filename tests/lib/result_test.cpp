@@ -6,6 +6,7 @@
  * every method shares (what the outputs show, added to what the method
  * reported: point_status.c).
  */
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "camera.h"
 #include "optri/optri.h"
 #include "optri_calls.h"
+#include "random.h"
 #include "result.h"
 #include "scenes.h"
 
@@ -178,6 +180,62 @@ START_TEST(fill_nan_clears_from_the_given_view_on)
 }
 END_TEST
 
+/* Issue 21, point 4: each point reports its triangulation angle, the
+ * largest angle between two of its rays, here from Eigen's centres (the
+ * SVD null vector of each P) and the angle of each pair of rays at the
+ * returned X; the lean batch reports the same; at infinity it is 0. */
+START_TEST(triangulation_angle_is_the_largest_angle_between_the_rays)
+{
+    const int N = OPTRI_MAX_VIEWS < 6 ? OPTRI_MAX_VIEWS : 6;
+    Rng rng(2105);
+    for (int trial = 0; trial < 50; ++trial) {
+        const Config c = random_config(rng, N, trial % 2 ? Family::generic : Family::short_baseline);
+        optri_status_t st;
+        const optri_rig_t rig = make_rig(c.P, OPTRI_DEFAULT_F0, &st);
+        Points2 x = c.x;
+        if (trial % 3 == 0)
+            x[trial % N] = Eigen::Vector2d(NAN, NAN); // a partial track
+        const optri_result_t r = triangulate(rig, optri_options_default(), x);
+        ck_assert_int_eq(r.status, OPTRI_OK);
+        const Eigen::Vector3d X = result_point(r);
+        double want = 0.0;
+        for (int i = 0; i < N; ++i)
+            for (int j = i + 1; j < N; ++j) {
+                if (!(r.views >> i & 1u) || !(r.views >> j & 1u))
+                    continue;
+                const Eigen::Vector3d a = X - camera_centre(c.P[i]), b = X - camera_centre(c.P[j]);
+                want = std::max(want, std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI);
+            }
+        ck_assert_msg(std::fabs(r.angle_deg - want) <= 1e-9 * want + 1e-12,
+                      "trial %d: angle %.17g, want %.17g", trial, r.angle_deg, want);
+        double Xo[3], ang;
+        optri_points_out_t out = {};
+        out.X_world = &Xo;
+        out.angle_deg = &ang;
+        double xa[OPTRI_MAX_VIEWS][2];
+        to_array(x, xa);
+        ck_assert_int_eq(optri_rig_triangulate_points(&rig, nullptr, 1, xa, nullptr, &out), OPTRI_OK);
+        ck_assert_msg(ang == r.angle_deg, "trial %d: lean %.17g, result %.17g", trial, ang,
+                      r.angle_deg);
+    }
+    // Two views 0.02 apart at range 5: 2 atan(0.01 / 5) = 0.2292 degrees.
+    const Intrinsics in;
+    const std::vector<Mat34> P = {
+        look_at_camera(in, {-0.01, 0.0, -5.0}, Eigen::Vector3d::Zero(), kUp),
+        look_at_camera(in, {0.01, 0.0, -5.0}, Eigen::Vector3d::Zero(), kUp)};
+    const optri_rig_t rig = rig_of(P);
+    const optri_result_t r = triangulate(rig, optri_options_default(), project_all(P, {0, 0, 0}));
+    ck_assert_msg(std::fabs(r.angle_deg - 2.0 * std::atan(0.01 / 5.0) * 180.0 / M_PI) <= 1e-9,
+                  "angle %.17g", r.angle_deg);
+    // Parallel rays: the point at infinity, angle 0.
+    const Points2 far = {project_h(P[0], Eigen::Vector4d(0, 0, 1, 0)),
+                         project_h(P[1], Eigen::Vector4d(0, 0, 1, 0))};
+    const optri_result_t inf = triangulate(rig, optri_options_default(), far);
+    ck_assert_int_eq(inf.status, OPTRI_DEGENERATE);
+    ck_assert_msg(inf.angle_deg == 0.0, "angle at infinity %.17g", inf.angle_deg);
+}
+END_TEST
+
 int main()
 {
     Suite *s = suite_create("result");
@@ -186,6 +244,7 @@ int main()
     tcase_add_test(tc, a_point_at_infinity_is_w_zero_in_front_of_the_cameras_and_degenerate);
     tcase_add_test(tc, status_checks_apply_to_ok_only_and_cheirality_sees_mixed_depths);
     tcase_add_test(tc, fill_nan_clears_from_the_given_view_on);
+    tcase_add_test(tc, triangulation_angle_is_the_largest_angle_between_the_rays);
     suite_add_tcase(s, tc);
     return run_suite(s);
 }

@@ -462,3 +462,62 @@ def test_covariance_is_honest_over_many_trials(rng):
         e = res.points - X
         q = np.einsum("ni,nij,nj->n", e, np.linalg.inv(res.covariance), e)
         assert abs(q.mean() - want) <= 5 * np.sqrt(var / n), (sigma, q.mean(), want)
+
+
+def _line_rig(n, angle_deg, range_=5.0):
+    """n cameras on a line across the view, the outer two seeing the origin
+    at angle_deg from range_ (tests/bench/angle_bench.py's rig)."""
+    b = 2 * range_ * np.tan(np.radians(angle_deg) / 2)
+    K = np.array([[600.0, 0, 500], [0, 600, 500], [0, 0, 1]])
+    Ps = []
+    for x in np.linspace(-b / 2, b / 2, n):
+        C = np.array([x, 0.0, -range_])
+        z = -C / np.linalg.norm(C)
+        xa = np.cross((0, 1, 0), z)
+        xa /= np.linalg.norm(xa)
+        R = np.vstack([xa, np.cross(z, xa), z])
+        Ps.append(K @ np.hstack([R, -R @ C.reshape(3, 1)]))
+    return Ps
+
+
+def test_angle_deg_is_the_largest_angle_between_the_rays(rng):
+    # Issue 21, point 4: numpy's angle between the rays from each camera's
+    # centre (its null vector) to the returned point.
+    Ps, draw = ring_rig(6, rng)
+    X = draw(40)
+    xs = noisy_views(Ps, X, 1.0, rng)
+    xs[2][::3] = np.nan
+    res = optri.triangulate(Ps, xs)
+    C = [np.linalg.svd(P)[2][-1] for P in Ps]
+    C = [c[:3] / c[3] for c in C]
+    for i in range(len(X)):
+        rays = [res.points[i] - C[k] for k in range(6) if res.views[i] >> k & 1]
+        want = max(np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b)), a @ b))
+                   for j, a in enumerate(rays) for b in rays[j + 1:])
+        assert abs(res.angle_deg[i] - want) <= 1e-9 * want
+    # The cv2-style faces go through the same batch; a bad point has NaN.
+    xs[0][5] = (np.nan, 1.0)
+    assert np.isnan(optri.triangulate(Ps, xs).angle_deg[5])
+
+
+@pytest.mark.parametrize("n", [2, 4])
+def test_covariance_matches_the_monte_carlo_spread_at_wide_angles_only(n, rng):
+    # The covariance is first order: against the spread of 4000 noisy draws
+    # (sigma 1 px, range 5) it holds at 5 degrees and underestimates it
+    # by far more than 2x at 0.23 degrees (a 0.02 baseline), where every
+    # point is still ok -- the README's table (tests/bench/angle_bench.py).
+    for angle, honest in ((5.0, True), (0.23, False)):
+        Ps = _line_rig(n, angle)
+        draws = 4000
+        xs = [project(P, np.zeros((1, 3)))[0] + rng.normal(0, 1.0, (draws, 2)) for P in Ps]
+        res = optri.triangulate(Ps, xs, covariance=True, sigma=1.0)
+        assert (res.status == Status.OK).all()
+        np.testing.assert_allclose(np.median(res.angle_deg), angle, rtol=0.05)
+        e = res.points
+        ratio = np.trace(e.T @ e / draws) / np.trace(kcr(Ps, np.zeros((1, 3)), 1.0)[0])
+        q = np.einsum("ni,nij,nj->n", e, np.linalg.inv(res.covariance), e)
+        outside = np.mean(q > 7.814727903251178)
+        if honest:
+            assert 0.9 < ratio < 1.1 and abs(outside - 0.05) < 0.012, (ratio, outside)
+        else:
+            assert ratio > 2 and outside > 0.1, (ratio, outside)

@@ -133,7 +133,8 @@ typedef char int_is_int32[sizeof(int) == sizeof(npy_int32) ? 1 : -1];
 /* The batch over x (N, nv, 2 contiguous float64) for a rig the core serves
  * with opt (optri_rig_supports() == OPTRI_OK), GIL released chunk by chunk:
  * the tuple (X, X_h, err_px2, status, iterations, corrected, method, views,
- * covariance, sigma) -- the last two None unless want_cov -- or NULL with an
+ * covariance, sigma, angle_deg) -- covariance and sigma None unless
+ * want_cov -- or NULL with an
  * exception.  A (NaN, NaN) pair in x is a view the point lacks. */
 static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, PyArrayObject *x,
                          int want_cov)
@@ -141,7 +142,7 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
     const int nv = rig->n_views;
     const size_t n = (size_t)PyArray_DIMS(x)[0];
     PyArrayObject *X = NULL, *Xh = NULL, *err = NULL, *status = NULL, *iters = NULL, *corr = NULL;
-    PyArrayObject *views = NULL, *rejected = NULL, *cov = NULL, *sig = NULL;
+    PyArrayObject *views = NULL, *rejected = NULL, *cov = NULL, *sig = NULL, *angle = NULL;
     PyObject *ret = NULL;
     const optri_options_t opt = *optp;
     const npy_intp d1[1] = {(npy_intp)n}, d2[2] = {(npy_intp)n, 3}, d4[2] = {(npy_intp)n, 4};
@@ -156,11 +157,12 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
     corr = (PyArrayObject *)PyArray_SimpleNew(3, d3, NPY_DOUBLE);
     views = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_UINT32);
     rejected = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_UINT32);
+    angle = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_DOUBLE);
     if (want_cov) {
         cov = (PyArrayObject *)PyArray_SimpleNew(3, d33, NPY_DOUBLE);
         sig = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_DOUBLE);
     }
-    if (!X || !Xh || !err || !status || !iters || !corr || !views || !rejected ||
+    if (!X || !Xh || !err || !status || !iters || !corr || !views || !rejected || !angle ||
         (want_cov && (!cov || !sig))) {
         if (!PyErr_Occurred())
             PyErr_NoMemory();
@@ -181,6 +183,7 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
         out.x_corr_pix = (double(*)[2])PyArray_DATA(corr) + i0 * (size_t)nv;
         out.views = (uint32_t *)PyArray_DATA(views) + i0;
         out.rejected = (uint32_t *)PyArray_DATA(rejected) + i0;
+        out.angle_deg = (double *)PyArray_DATA(angle) + i0;
         if (want_cov) {
             out.covariance = (double(*)[3][3])PyArray_DATA(cov) + i0;
             out.sigma_px = (double *)PyArray_DATA(sig) + i0;
@@ -200,9 +203,9 @@ static PyObject *run_rig(const optri_rig_t *rig, const optri_options_t *optp, Py
         raise_status(bst, "triangulate");
         goto done;
     }
-    ret = Py_BuildValue("(OOOOOOiOOOO)", X, Xh, err, status, iters, corr, (int)opt.method, views,
+    ret = Py_BuildValue("(OOOOOOiOOOOO)", X, Xh, err, status, iters, corr, (int)opt.method, views,
                         want_cov ? (PyObject *)cov : Py_None, want_cov ? (PyObject *)sig : Py_None,
-                        rejected);
+                        rejected, angle);
 
 done:
     Py_XDECREF(X);
@@ -215,6 +218,7 @@ done:
     Py_XDECREF(rejected);
     Py_XDECREF(cov);
     Py_XDECREF(sig);
+    Py_XDECREF(angle);
     return ret;
 }
 
@@ -270,7 +274,7 @@ PyDoc_STRVAR(triangulate_doc,
              "triangulate(Ps, x, method, f0, solver, max_iterations, tol, threads,\n"
              "            names=None, fallback=False, covariance=False, sigma=0.0)\n"
              "    -> (X, X_h, err_px2, status, iterations, corrected, method, views,\n"
-             "        covariance, sigma)\n"
+             "        covariance, sigma, angle_deg)\n"
              "\n"
              "The core's batch call.  Ps: (V, 3, 4) pixel projection matrices, 2 <= V <=\n"
              "MAX_VIEWS.  x: (N, V, 2) pixel points, point i in view k at x[i, k]; a\n"
@@ -289,7 +293,8 @@ PyDoc_STRVAR(triangulate_doc,
              "iterations (N,), the method used, uint32 views (N,: bit k set when view k\n"
              "was used), covariance, sigma, uint32 rejected (N,: the views the outlier\n"
              "rule robust (0 off, 1 px, 2 chi2; robust_px, confidence, max_rejected)\n"
-             "left out).  Use optri.triangulate().");
+             "left out), float64 angle_deg (N,: the triangulation angle, degrees).\n"
+             "Use optri.triangulate().");
 
 static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwargs)
 {
@@ -429,7 +434,7 @@ done:
 
 PyDoc_STRVAR(correct_doc,
              "correct(F, x, f0) -> (X, X_h, err_px2, status, iterations, corrected, 0,\n"
-             "                      views, None, None)\n"
+             "                      views, None, None, angle_deg)\n"
              "\n"
              "Optimal correction of matches for a fundamental matrix alone\n"
              "(optri_rig_init_fundamental).  F: (3, 3) pixel F in the core's convention\n"

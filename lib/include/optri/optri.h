@@ -396,6 +396,13 @@ typedef struct optri_result {
     /* The views the outlier rule left out (opt->robust): observed, but not
      * in `views`; 0 without a rule, or when every view passed. */
     uint32_t rejected;
+    /* The triangulation angle: the largest angle between two of the point's
+     * rays (centre to X_world) over its views, degrees (COLMAP's
+     * triangulation angle); 0 at infinity, NaN with no point, in a rig
+     * from F alone (no metric frame), or with fewer than two rays (X at a
+     * centre).  Below a few degrees the first-order covariance
+     * underestimates the spread of X (lib/doc/math.md, "Covariance"). */
+    double angle_deg;
 } optri_result_t;
 
 /*
@@ -489,6 +496,7 @@ typedef struct optri_points_out {
     /* The views the outlier rule left out of each point (opt->robust; last,
      * so that initialisers written before it still fill the fields above). */
     uint32_t *rejected;
+    double *angle_deg; /* the triangulation angle, as optri_result_t.angle_deg */
 } optri_points_out_t;
 
 /*

@@ -47,13 +47,20 @@ class TriangulationResult:
         covariance: (N, 3, 3) float64, the first-order covariance of each point
                     (the KCR bound: sigma^2 (sum_k A_k^T A_k)^-1 over its views,
                     A_k the 2 x 3 Jacobian of view k's pixel projection), in
-                    world units^2; NaN where a point has none (at infinity, bad
-                    input).  None unless asked for (``covariance=True``).
+                    world units^2; NaN where a point has none (``DEGENERATE``:
+                    the data do not determine it; bad input).  None unless asked
+                    for (``covariance=True``).  It is first-order: below a few
+                    degrees of ``angle_deg`` it underestimates the spread (the
+                    README's table), and with sigma estimated from few views its
+                    (X - X_true)^T V^-1 (X - X_true) has heavy tails.
         sigma_px:   (N,) float64, the pixel noise each covariance used; None
                     unless asked for.
         sigma_estimated: True when ``sigma_px`` is each point's own estimate
                     sqrt(err_px2 / (2n - 3)) for its n views, False when it is
                     the caller's ``sigma``.
+        angle_deg:  (N,) float64, the triangulation angle: the largest angle
+                    between two of the point's rays, degrees (COLMAP's); 0 at
+                    infinity, NaN without a point.
     """
 
     points: np.ndarray
@@ -68,6 +75,7 @@ class TriangulationResult:
     sigma_px: np.ndarray | None = field(default=None, repr=False)
     sigma_estimated: bool = False
     rejected: np.ndarray = field(default=None, repr=False)
+    angle_deg: np.ndarray | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.points)
@@ -272,7 +280,7 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         max_rejected=d["max_rejected"] if max_rejected is None else _whole(max_rejected,
                                                                            "max_rejected"),
     )
-    X, Xh, err, status, iters, corr, used, views, cov, sig, rejected = out
+    X, Xh, err, status, iters, corr, used, views, cov, sig, rejected, angle = out
     return TriangulationResult(
         points=X,
         points_h=Xh,
@@ -284,6 +292,7 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         views=views,
         covariance=cov,
         sigma_px=sig,
+        angle_deg=angle,
         sigma_estimated=bool(covariance) and (sigma is None or float(sigma) == 0.0),
         rejected=rejected,
     )
