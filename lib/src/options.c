@@ -28,6 +28,7 @@ optri_options_t optri_options_default(void)
      * (lib/doc/math.md, "Robust tracks"), and more than two wrong views in
      * a track is rare enough to flag. */
     o.max_rejected = 2;
+    o.min_angle_deg = 0.0;
     return o;
 }
 
@@ -62,6 +63,8 @@ optri_option_t optri_options_check(const optri_options_t *o)
         if (o->max_rejected < 0 || o->max_rejected > OPTRI_MAX_VIEWS - 2)
             return OPTRI_OPTION_MAX_REJECTED;
     }
+    if (!(o->min_angle_deg >= 0.0 && o->min_angle_deg <= 180.0))
+        return OPTRI_OPTION_MIN_ANGLE_DEG;
     return OPTRI_OPTION_NONE;
 }
 
@@ -97,6 +100,8 @@ const char *optri_option_name(optri_option_t field)
         return "confidence";
     case OPTRI_OPTION_MAX_REJECTED:
         return "max_rejected";
+    case OPTRI_OPTION_MIN_ANGLE_DEG:
+        return "min_angle_deg";
     }
     return ""; /* not a field (a cast int); -Wswitch names a forgotten one */
 }
@@ -119,6 +124,8 @@ const char *optri_option_rule(optri_option_t field)
     case OPTRI_OPTION_SIGMA_PX:
         return "must be 0 (estimated from each point's residual) or from " OPTRI_STR(
             OPTRI_SIGMA_MIN) " to " OPTRI_STR(OPTRI_SIGMA_MAX) " pixels";
+    case OPTRI_OPTION_MIN_ANGLE_DEG:
+        return "must be from 0 to 180 degrees (0: no flag)";
     case OPTRI_OPTION_F0:
         return "must be from " OPTRI_STR(OPTRI_F0_MIN) " to " OPTRI_STR(
             OPTRI_F0_MAX) " (about the image size in pixels)";

@@ -59,7 +59,12 @@ optri_status_t optri_point_status(const optri_point_facts_t *f)
         return OPTRI_OK; /* no metric depth, no infinity to check */
     if (f->at_infinity || !f->X_finite)
         return OPTRI_DEGENERATE;
-    return depth_verdict(&f->depths);
+    const optri_status_t st = depth_verdict(&f->depths);
+    /* The opt-in flag, on points otherwise ok only: the others are flagged
+     * already.  An angle of NaN (no two rays) is not below it. */
+    if (st == OPTRI_OK && f->min_angle_deg > 0.0 && f->angle_deg < f->min_angle_deg)
+        return OPTRI_SMALL_ANGLE;
+    return st;
 }
 
 optri_status_t optri_robust_status(optri_status_t solved, optri_inliers_t inliers)
@@ -68,11 +73,18 @@ optri_status_t optri_robust_status(optri_status_t solved, optri_inliers_t inlier
     case OPTRI_INLIERS_ALL:
         return solved;
     case OPTRI_INLIERS_SUBSET:
-        return OPTRI_VIEWS_LEFT_OUT;
+        /* The opt-in angle flag outranks the left-out views, which
+         * `rejected` still names: the caller asked to hear of it. */
+        return solved == OPTRI_SMALL_ANGLE ? OPTRI_SMALL_ANGLE : OPTRI_VIEWS_LEFT_OUT;
     case OPTRI_INLIERS_NONE:
         break;
     }
     return solved == OPTRI_DEGENERATE ? OPTRI_DEGENERATE : OPTRI_NO_INLIERS;
+}
+
+int optri_robust_candidate(optri_status_t st)
+{
+    return st == OPTRI_OK || st == OPTRI_SMALL_ANGLE;
 }
 
 int optri_status_determined(optri_status_t st)

@@ -56,6 +56,10 @@ typedef struct optri_point_facts {
     int at_infinity;      /* beyond 1 / OPTRI_MIN_PARALLAX baselines, or w = 0 */
     int X_finite;         /* every coordinate of X_world is finite           */
     optri_depths_t depths; /* the depth votes of the point's views           */
+    double angle_deg;      /* the triangulation angle (optri_result_t)       */
+
+    /* What the caller asked for. */
+    double min_angle_deg; /* opt->min_angle_deg: 0, or the flag's angle      */
 } optri_point_facts_t;
 
 /* The facts before anything is measured: zero but for what the rig and the
@@ -90,7 +94,9 @@ int optri_point_determined(const optri_point_facts_t *f);
  *     frame; OPTRI_DEGENERATE at infinity or with X_world not finite;
  *  4. the depth votes: OPTRI_DEGENERATE when a view has the point on its
  *     principal plane (or a non-finite depth), OPTRI_BEHIND_CAMERA when the
- *     signs disagree, else OPTRI_OK (all one sign, or no vote at all).
+ *     signs disagree, else OPTRI_OK (all one sign, or no vote at all);
+ *  5. an OPTRI_OK point is OPTRI_SMALL_ANGLE when the caller asked for the
+ *     flag (min_angle_deg > 0) and its angle is below it.
  */
 optri_status_t optri_point_status(const optri_point_facts_t *f);
 
@@ -108,12 +114,22 @@ typedef enum optri_inliers {
  * rule found (lib/doc/math.md, "Robust tracks"):
  *  - ALL: `solved`, as without the rule;
  *  - SUBSET: OPTRI_VIEWS_LEFT_OUT (a subset is a candidate only when its
- *    point is OPTRI_OK, so the left-out views are all that is wrong);
+ *    point is OPTRI_OK or OPTRI_SMALL_ANGLE, optri_robust_candidate(), so
+ *    the left-out views are all that is wrong), or OPTRI_SMALL_ANGLE when
+ *    that is the chosen subset's status (the opt-in flag outranks it;
+ *    `rejected` still names the views left out);
  *  - NONE: OPTRI_DEGENERATE stays (the views do not determine the point,
  *    which outranks any disagreement), anything else is OPTRI_NO_INLIERS --
  *    never a silent OPTRI_OK.
  */
 optri_status_t optri_robust_status(optri_status_t solved, optri_inliers_t inliers);
+
+/*
+ * Whether a subset's point of status st may answer a failing point under
+ * the outlier rule: OPTRI_OK, or OPTRI_SMALL_ANGLE (ok but for the opt-in
+ * angle flag, which does not make the point wrong).
+ */
+int optri_robust_candidate(optri_status_t st);
 
 /*
  * Whether a point of status st is one its data determine, and so one that

@@ -272,6 +272,7 @@ optri_status_t optri_point_finish(const optri_rig_t *rig, const optri_track_t *t
     if (!rig->projective)
         optri_depth_votes(n, trk->P, trk->depth_sign, Xh, &f.depths);
     pt->angle_deg = rig->projective ? NAN : ray_angle_deg(trk, Xh);
+    f.angle_deg = pt->angle_deg;
     pt->status = optri_point_status(&f);
     pt->views = trk->views;
     pt->rejected = 0;

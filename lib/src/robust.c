@@ -106,7 +106,8 @@ static int search_level(const optri_rig_t *rig, const optri_options_t *opt,
          drop = next_subset(drop)) {
         const uint32_t mask = all & ~views_at(all, drop);
         optri_point_t cand;
-        if (optri_point_triangulate(rig, opt, support, x_pix, &mask, &cand, corr) != OPTRI_OK ||
+        if (!optri_robust_candidate(
+                optri_point_triangulate(rig, opt, support, x_pix, &mask, &cand, corr)) ||
             !optri_robust_passes(opt, nv, x_pix, mask, (const double(*)[2])corr, cand.err_px2))
             continue;
         if (found && !(cand.err_px2 < best->err_px2))
@@ -149,7 +150,7 @@ optri_status_t optri_point_robust(const optri_rig_t *rig, const optri_options_t 
         if (search_level(rig, opt, support, x_pix, all, n, r, &best, best_corr)) {
             *pt = best;
             pt->rejected = all & ~best.views;
-            pt->status = optri_robust_status(OPTRI_OK, OPTRI_INLIERS_SUBSET);
+            pt->status = optri_robust_status(best.status, OPTRI_INLIERS_SUBSET);
             if (x_corr)
                 memcpy(x_corr, best_corr, (size_t)nv * sizeof best_corr[0]);
             return pt->status;

@@ -42,7 +42,8 @@ int optri_robust_passes(const optri_options_t *opt, int n_views, const double x_
  * Otherwise the views are dropped r = 1 ..
  * min(opt->max_rejected, n - 2) at a time: every set of n - r views is
  * solved by optri_point_triangulate(), and the first r at which a set's
- * point is OPTRI_OK and passes answers, with the least err_px2 among them
+ * point is a candidate (optri_robust_candidate(): OPTRI_OK, or
+ * OPTRI_SMALL_ANGLE) and passes answers, with the least err_px2 among them
  * (the first enumerated on an exact tie).  pt->rejected names the views
  * left out, the status is optri_robust_status()'s; when no set passes, a
  * point of all the views that passed keeps its own status.  At most

@@ -22,6 +22,8 @@ const char *optri_status_str(optri_status_t s)
         return "views_left_out";
     case OPTRI_NO_INLIERS:
         return "no_inliers";
+    case OPTRI_SMALL_ANGLE:
+        return "small_angle";
     case OPTRI_ERR_NULL:
         return "null_argument";
     case OPTRI_ERR_SIZE:

@@ -343,6 +343,7 @@ optri_status_t optri_point_triangulate(const optri_rig_t *rig, const optri_optio
      * method (its rays meet only there): the linear point stands for it. */
     const int centres = optri_track_centres(rig, &trk);
     optri_point_facts_t f = optri_point_facts_init(support != OPTRI_DEGENERATE, centres);
+    f.min_angle_deg = opt->min_angle_deg;
     if (opt->method == OPTRI_METHOD_LINEAR || !optri_point_views_fix(&f))
         return triangulate_linear(rig, &trk, &f, pt, x_corr);
     if (trk.n <= 3 && centres == trk.n)

@@ -20,7 +20,9 @@ enum {
     OPT_ROBUST,
     OPT_ROBUST_SIGMA,
     OPT_CONFIDENCE,
-    OPT_MAX_REJECTED
+    OPT_MAX_REJECTED,
+    OPT_ANGLE,
+    OPT_MIN_ANGLE
 };
 
 void cli_args_usage(FILE *fp)
@@ -30,6 +32,7 @@ void cli_args_usage(FILE *fp)
             "                         [--method optimal|linear] [--f0 %g] [-o out.csv]\n"
             "                         [--covariance [--sigma PX]] [--robust PX |\n"
             "                         --robust-sigma PX [--confidence P]] [--max-rejected N]\n"
+            "                         [--angle] [--min-angle DEG]\n"
             "                         [points.txt]\n"
             "       optri --help | --version\n"
             "\n"
@@ -51,7 +54,7 @@ void cli_args_usage(FILE *fp)
             "                     the pixel noise estimated from each track's residual,\n"
             "                     sqrt(err_px2 / (2n - 3)) for n views, unless --sigma\n"
             "      --sigma PX     the pixel noise for --covariance (standard deviation of\n"
-            "                     each coordinate, pixels)\n"
+            "                     each coordinate, pixels): 0 (estimate) or 1e-6 to 1e6\n"
             "      --robust PX    leave out the views that disagree: a view is an inlier\n"
             "                     when its own reprojection error is at most PX pixels;\n"
             "                     a track that fails is answered from the largest set of\n"
@@ -63,7 +66,15 @@ void cli_args_usage(FILE *fp)
             "      --max-rejected N  the most views a track may lose (default 2); a\n"
             "                     failing n-view track costs up to sum C(n, r), r <= N,\n"
             "                     solves.  Both rules add the columns views,rejected: bit\n"
-            "                     masks (bit k: view k) of the views used and left out\n"
+            "                     masks (bit k: view k) of the views used and left out\n",
+            OPTRI_DEFAULT_F0, optri_method_max_views(OPTRI_METHOD_OPTIMAL),
+            optri_method_max_views(OPTRI_METHOD_LINEAR), OPTRI_DEFAULT_F0);
+    /* Two strings: C99 promises 4095 characters in one literal. */
+    fprintf(fp,
+            "      --angle        add the column angle_deg: the triangulation angle, the\n"
+            "                     largest angle between the track's rays, degrees\n"
+            "      --min-angle DEG  flag tracks whose rays meet below DEG degrees (0 to\n"
+            "                     180): an ok track becomes small_angle (default 0: off)\n"
             "      --threads N    worker threads, 0 to %d (default 1; 0: one per CPU);\n"
             "                     the output does not depend on N\n"
             "      --no-progress  never show the progress bar (it is shown only when\n"
@@ -81,15 +92,15 @@ void cli_args_usage(FILE *fp)
             "the observed to the corrected points x0,y0,..., summed over the views the\n"
             "track has (the corrected columns of the others are nan); status is ok,\n"
             "not_converged, behind_camera, degenerate, views_left_out, no_inliers (the\n"
-            "last two with a robust rule only) or bad_input.  A line that is not a\n"
-            "track (wrong count, not a number, Inf, an empty field, one coordinate of a\n"
-            "view missing, fewer than two views) gets bad_input and NaN values.\n"
+            "two with a robust rule only), small_angle (--min-angle only) or\n"
+            "bad_input.  A line that is not a track (wrong count, not a number, Inf, an\n"
+            "empty field, one coordinate of a view missing, fewer than two views) gets\n"
+            "bad_input and NaN values.\n"
             "\n"
             "Exit status: 0 every track answered (some may be bad_input); 1 a read or\n"
             "write error; 2 a usage error, or a camera, points or output file that\n"
             "cannot be used.\n",
-            OPTRI_DEFAULT_F0, optri_method_max_views(OPTRI_METHOD_OPTIMAL),
-            optri_method_max_views(OPTRI_METHOD_LINEAR), OPTRI_DEFAULT_F0, OPTRI_MAX_THREADS);
+            OPTRI_MAX_THREADS);
 }
 
 static void usage_error(FILE *err, const char *what, const char *arg)
@@ -122,17 +133,22 @@ static int parse_threads(const char *text, int *n)
     return 0;
 }
 
-/* A pixel noise in the range the core accepts for sigma_px (its check
- * decides). */
-static int parse_sigma(const char *text, double *sigma)
+/* A value of one of the real options sigma_px (pixels) or min_angle_deg
+ * (degrees), in the range the core accepts for it (its check decides). */
+static int parse_real_option(const char *text, optri_option_t field, double *value)
 {
     char *end;
     optri_options_t o = optri_options_default();
-    o.sigma_px = strtod(text, &end);
+    const double v = strtod(text, &end);
+    if (field == OPTRI_OPTION_SIGMA_PX) {
+        o.sigma_px = v;
+    } else {
+        o.min_angle_deg = v;
+    }
     if (end == text || *end != '\0' || optri_options_check(&o) != OPTRI_OPTION_NONE) {
         return -1;
     }
-    *sigma = o.sigma_px;
+    *value = v;
     return 0;
 }
 
@@ -209,6 +225,8 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
         {"robust-sigma", required_argument, NULL, OPT_ROBUST_SIGMA},
         {"confidence", required_argument, NULL, OPT_CONFIDENCE},
         {"max-rejected", required_argument, NULL, OPT_MAX_REJECTED},
+        {"angle", no_argument, NULL, OPT_ANGLE},
+        {"min-angle", required_argument, NULL, OPT_MIN_ANGLE},
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, OPT_VERSION},
         {NULL, 0, NULL, 0}};
@@ -230,6 +248,8 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
         args->confidence = d.confidence;
         args->max_rejected = d.max_rejected;
     }
+    args->angle = 0;
+    args->min_angle_deg = 0.0;
     int sigma_given = 0, confidence_given = 0, max_rejected_given = 0;
 
     if (argc < 2) {
@@ -298,7 +318,7 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
             args->covariance = 1;
             break;
         case OPT_SIGMA:
-            if (parse_sigma(optarg, &args->sigma_px) != 0) {
+            if (parse_real_option(optarg, OPTRI_OPTION_SIGMA_PX, &args->sigma_px) != 0) {
                 rule_error(err, "--sigma", OPTRI_OPTION_SIGMA_PX, optarg);
                 return CLI_ARGS_USAGE_ERROR;
             }
@@ -331,6 +351,15 @@ cli_args_outcome_t cli_args_parse(int argc, char **argv, cli_args_t *args, FILE 
             max_rejected_given |= opt == OPT_MAX_REJECTED;
             break;
         }
+        case OPT_ANGLE:
+            args->angle = 1;
+            break;
+        case OPT_MIN_ANGLE:
+            if (parse_real_option(optarg, OPTRI_OPTION_MIN_ANGLE_DEG, &args->min_angle_deg) != 0) {
+                rule_error(err, "--min-angle", OPTRI_OPTION_MIN_ANGLE_DEG, optarg);
+                return CLI_ARGS_USAGE_ERROR;
+            }
+            break;
         case OPT_NO_PROGRESS:
             args->progress = 0;
             break;

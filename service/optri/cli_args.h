@@ -24,6 +24,8 @@ typedef struct cli_args {
     double robust_px;        /* their pixels: the threshold, or sigma        */
     double confidence;       /* --confidence, for --robust-sigma             */
     int max_rejected;        /* --max-rejected                               */
+    int angle;               /* --angle: the angle_deg column */
+    double min_angle_deg;    /* --min-angle: the core's opt-in flag; 0: off */
 } cli_args_t;
 
 typedef enum cli_args_outcome {

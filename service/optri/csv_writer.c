@@ -24,7 +24,7 @@ static void put_number(FILE *fp, double v)
     }
 }
 
-void csv_write_header(FILE *fp, int n_views, int cov, int robust)
+void csv_write_header(FILE *fp, int n_views, int cov, int robust, int angle)
 {
     int k;
     fputs("X,Y,Z,err_px2,iterations,status", fp);
@@ -37,18 +37,21 @@ void csv_write_header(FILE *fp, int n_views, int cov, int robust)
     if (robust) {
         fputs(",views,rejected", fp);
     }
+    if (angle) {
+        fputs(",angle_deg", fp);
+    }
     fputc('\n', fp);
 }
 
 void csv_write_row(FILE *fp, int n_views, const double X[3], double err_px2, int iterations,
                    optri_status_t status, const double (*x_corr)[2], const double (*cov)[3],
-                   const uint32_t masks[2])
+                   const uint32_t masks[2], const double *angle)
 {
     /* The upper triangle, row by row. */
     static const int cov_r[6] = {0, 0, 0, 1, 1, 2}, cov_c[6] = {0, 1, 2, 1, 2, 2};
     int k;
     if (status < 0) {
-        csv_write_bad_input(fp, n_views, cov != NULL, masks != NULL);
+        csv_write_bad_input(fp, n_views, cov != NULL, masks != NULL, angle != NULL);
         return;
     }
     put_number(fp, X[0]);
@@ -74,10 +77,14 @@ void csv_write_row(FILE *fp, int n_views, const double X[3], double err_px2, int
     if (masks != NULL) {
         fprintf(fp, ",%lu,%lu", (unsigned long)masks[0], (unsigned long)masks[1]);
     }
+    if (angle != NULL) {
+        fputc(',', fp);
+        put_number(fp, *angle);
+    }
     fputc('\n', fp);
 }
 
-void csv_write_bad_input(FILE *fp, int n_views, int cov, int robust)
+void csv_write_bad_input(FILE *fp, int n_views, int cov, int robust, int angle)
 {
     int k;
     fputs("nan,nan,nan,nan,0,bad_input", fp);
@@ -89,6 +96,9 @@ void csv_write_bad_input(FILE *fp, int n_views, int cov, int robust)
     }
     if (robust) {
         fputs(",0,0", fp);
+    }
+    if (angle) {
+        fputs(",nan", fp);
     }
     fputc('\n', fp);
 }

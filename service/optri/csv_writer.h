@@ -17,20 +17,22 @@ const char *csv_status_word(optri_status_t s);
 
 /* The header row for n_views views, with the six covariance columns
  * cov_xx,cov_xy,cov_xz,cov_yy,cov_yz,cov_zz when cov is non-zero, then
- * views,rejected when robust is non-zero (an outlier rule is on). */
-void csv_write_header(FILE *fp, int n_views, int cov, int robust);
+ * views,rejected when robust is non-zero (an outlier rule is on), then
+ * angle_deg when angle is. */
+void csv_write_header(FILE *fp, int n_views, int cov, int robust, int angle);
 
 /* One row: the point X, its error, iterations and status, the n_views
  * corrected points x_corr (NaN for a view the track lacks), when cov is
- * not NULL the upper triangle of the 3x3 covariance, and when masks is not
+ * not NULL the upper triangle of the 3x3 covariance, when masks is not
  * NULL the bit masks masks[0] (views used) and masks[1] (views rejected),
- * as integers (bit k: view k).  A negative status gives a bad_input row. */
+ * as integers (bit k: view k), then *angle when angle is not NULL.  A
+ * negative status gives a bad_input row. */
 void csv_write_row(FILE *fp, int n_views, const double X[3], double err_px2, int iterations,
                    optri_status_t status, const double (*x_corr)[2], const double (*cov)[3],
-                   const uint32_t masks[2]);
+                   const uint32_t masks[2], const double *angle);
 
-/* A bad_input row: NaN everywhere, 0 iterations, masks 0 (cov, robust: as
- * in the header). */
-void csv_write_bad_input(FILE *fp, int n_views, int cov, int robust);
+/* A bad_input row: NaN everywhere, 0 iterations, masks 0, angle NaN (cov,
+ * robust, angle: as in the header). */
+void csv_write_bad_input(FILE *fp, int n_views, int cov, int robust, int angle);
 
 #endif /* OPTRI_SERVICE_CSV_WRITER_H */

@@ -190,6 +190,7 @@ int main(int argc, char **argv)
     opt.robust_px = args.robust_px;
     opt.confidence = args.confidence;
     opt.max_rejected = args.max_rejected;
+    opt.min_angle_deg = args.min_angle_deg;
 
     in = open_input(args.input_path, &in_size);
     if (in == NULL) {
@@ -209,7 +210,8 @@ int main(int argc, char **argv)
         args.progress && isatty(STDERR_FILENO) && !(out == stdout && isatty(STDOUT_FILENO));
     progress_init(&progress, to_terminal ? stderr : NULL, in_size);
 
-    outcome = track_stream_run(&rig, &opt, args.covariance, in, out, &progress, &stats);
+    outcome =
+        track_stream_run(&rig, &opt, args.covariance, args.angle, in, out, &progress, &stats);
     progress_finish(&progress, stats.bytes_read, stats.tracks);
 
     switch (outcome) {

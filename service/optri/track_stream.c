@@ -29,6 +29,8 @@ track_status_column_t track_stream_status_index(optri_status_t s)
         return TRACK_VIEWS_LEFT_OUT;
     case OPTRI_NO_INLIERS:
         return TRACK_NO_INLIERS;
+    case OPTRI_SMALL_ANGLE:
+        return TRACK_SMALL_ANGLE;
     default:
         return TRACK_BAD_INPUT;
     }
@@ -49,6 +51,7 @@ typedef struct chunk {
     double (*cov)[3][3]; /* per good track, when asked for */
     uint32_t *views;     /* per good track, with a robust rule: views used */
     uint32_t *rejected;  /* ... and views left out                       */
+    double *angle;       /* per good track */
     unsigned char *good; /* per input row: 1 good, 0 bad_input */
 } chunk_t;
 
@@ -65,6 +68,7 @@ static void chunk_free(chunk_t *c)
         free(c->cov);
         free(c->views);
         free(c->rejected);
+        free(c->angle);
         free(c->good);
         free(c);
     }
@@ -87,10 +91,12 @@ static chunk_t *chunk_alloc(int n_views, int covariance, int robust)
     c->cov = covariance ? malloc(n * sizeof *c->cov) : NULL;
     c->views = robust ? malloc(n * sizeof *c->views) : NULL;
     c->rejected = robust ? malloc(n * sizeof *c->rejected) : NULL;
+    c->angle = malloc(n * sizeof *c->angle);
     c->good = malloc(n);
     if (c->x_pix == NULL || c->line == NULL || c->X == NULL || c->err == NULL ||
         c->status == NULL || c->iterations == NULL || c->x_corr == NULL ||
-        (covariance && c->cov == NULL) || (robust && (c->views == NULL || c->rejected == NULL)) || c->good == NULL) {
+        (covariance && c->cov == NULL) || (robust && (c->views == NULL || c->rejected == NULL)) ||
+        c->angle == NULL || c->good == NULL) {
         chunk_free(c);
         return NULL;
     }
@@ -124,8 +130,8 @@ static void describe_refusal(optri_status_t st, const double (*x)[2], int n_view
 }
 
 track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_options_t *opt,
-                                        int covariance, FILE *in, FILE *out, progress_t *progress,
-                                        track_stream_stats_t *stats)
+                                        int covariance, int angle, FILE *in, FILE *out,
+                                        progress_t *progress, track_stream_stats_t *stats)
 {
     const int n_views = rig->n_views;
     const size_t n_values = 2 * (size_t)n_views;
@@ -142,7 +148,7 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
     }
     record_reader_init(&c->reader, in, n_values);
     record_reader_allow_missing(&c->reader);
-    csv_write_header(out, n_views, covariance, robust);
+    csv_write_header(out, n_views, covariance, robust, angle);
 
     while (!at_end) {
         size_t n_rows = 0, n_good = 0, i, j;
@@ -189,6 +195,7 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
             o.covariance = c->cov;
             o.views = c->views; /* NULL without a rule */
             o.rejected = c->rejected;
+            o.angle_deg = c->angle;
             st = optri_rig_triangulate_points(rig, opt, n_good, (const double(*)[2])c->x_pix, NULL,
                                               &o);
             if (st != OPTRI_OK) {
@@ -209,7 +216,7 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
                     csv_write_row(out, n_views, c->X[j], c->err[j], c->iterations[j], row_status,
                                   (const double(*)[2])(c->x_corr + j * (size_t)n_views),
                                   covariance ? (const double(*)[3])c->cov[j] : NULL,
-                                  robust ? masks : NULL);
+                                  robust ? masks : NULL, angle ? &c->angle[j] : NULL);
                     if (row_status < 0 &&
                         (stats->first_bad_line == 0 || c->line[j] < stats->first_bad_line)) {
                         stats->first_bad_line = c->line[j];
@@ -218,11 +225,11 @@ track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_opti
                             n_views, stats->first_bad_reason, sizeof stats->first_bad_reason);
                     }
                 } else {
-                    csv_write_bad_input(out, n_views, covariance, robust);
+                    csv_write_bad_input(out, n_views, covariance, robust, angle);
                 }
                 j++;
             } else {
-                csv_write_bad_input(out, n_views, covariance, robust);
+                csv_write_bad_input(out, n_views, covariance, robust, angle);
             }
             stats->by_status[track_stream_status_index(row_status)]++;
         }

@@ -33,6 +33,7 @@ typedef enum track_status_column {
     TRACK_DEGENERATE,
     TRACK_VIEWS_LEFT_OUT, /* --robust: some views failed the rule */
     TRACK_NO_INLIERS,     /* --robust: no set of two views passed */
+    TRACK_SMALL_ANGLE,    /* --min-angle: ok, but the rays meet below it */
     TRACK_BAD_INPUT,      /* every caller error of the core */
     TRACK_STATUS_COLUMNS
 } track_status_column_t;
@@ -59,12 +60,13 @@ track_status_column_t track_stream_status_index(optri_status_t s);
  * @param[in]  opt       options for every track (opt->sigma_px: the
  *                       covariance's sigma, 0 to estimate it per track).
  * @param[in]  covariance  non-zero: six covariance columns per row.
+ * @param[in]  angle     non-zero: the angle_deg column, after them.
  * @param[in]  in, out   the points and the CSV (neither is closed).
  * @param[in]  progress  updated after every chunk.
  * @param[out] stats     counts, and the details of a failure.
  */
 track_stream_outcome_t track_stream_run(const optri_rig_t *rig, const optri_options_t *opt,
-                                        int covariance, FILE *in, FILE *out, progress_t *progress,
-                                        track_stream_stats_t *stats);
+                                        int covariance, int angle, FILE *in, FILE *out,
+                                        progress_t *progress, track_stream_stats_t *stats);
 
 #endif /* OPTRI_SERVICE_TRACK_STREAM_H */

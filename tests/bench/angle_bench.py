@@ -18,6 +18,10 @@ bound at the returned point).  Printed per cell:
   - behind: draws behind every camera (pushed through infinity by the noise);
   - not ok: draws whose status is not ok.
 
+Then, with sigma estimated from each point's own residual, the statistics of
+(X - X_true)^T V^-1 (X - X_true) by N: 3 F(3, 2N - 3), whose mean is
+infinite for two views (issue 21, point 5).
+
     build/venv/bin/python tests/bench/angle_bench.py [--draws 4000] [--seed 21]
 """
 import argparse
@@ -79,6 +83,22 @@ def cell(n, angle, draws, rng):
     return ratio, outside, behind, not_ok, np.median(res.angle_deg)
 
 
+def nees_estimated(n, draws, rng, angle=20.0):
+    """(X - X_true)^T V^-1 (X - X_true) with sigma estimated from each point's
+    residual (d = 2n - 3 degrees of freedom): 3 F(3, d), heavy-tailed for
+    small d (mean infinite for d <= 2, that is n = 2)."""
+    Ps = rig(n, angle)
+    xs = []
+    for P in Ps:
+        p = P @ np.array([0.0, 0, 0, 1])
+        xs.append(p[:2] / p[2] + rng.normal(0.0, 1.0, (draws, 2)))
+    res = optri.triangulate(Ps, xs, covariance=True)
+    e = res.points
+    good = np.isfinite(res.covariance).all(axis=(1, 2))
+    q = np.einsum("ni,nij,nj->n", e[good], np.linalg.inv(res.covariance[good]), e[good])
+    return np.mean(q), np.median(q), np.mean(q > CHI2_3_95), np.max(q)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--draws", type=int, default=4000)
@@ -96,6 +116,15 @@ def main():
             r, o, b, nk, med = cell(n, ang, a.draws, rng)
             print(f"| {n} | {ang:g} | {med:.3g} | {r:.3g} | {100 * o:.1f} % | "
                   f"{100 * b:.1f} % | {100 * nk:.1f} % |")
+    print()
+    print("sigma estimated from each point's residual (20 degrees, the same rig):")
+    print("| N | d = 2N - 3 | mean NEES | 3d/(d-2) | median NEES | above chi2(3) 95 % | max |")
+    print("|---:|---:|---:|---:|---:|---:|---:|")
+    for n in (int(v) for v in a.views.split(",")):
+        m, med, above, mx = nees_estimated(n, a.draws, rng)
+        d = 2 * n - 3
+        want = f"{3 * d / (d - 2):.3f}" if d > 2 else "infinite"
+        print(f"| {n} | {d} | {m:.4g} | {want} | {med:.3f} | {100 * above:.1f} % | {mx:.3g} |")
 
 
 if __name__ == "__main__":

@@ -45,6 +45,7 @@ set(_cli_cases
   robust_leaves_out_the_wrong_view_and_names_it
   sigma_outside_its_range_is_a_usage_error_and_zero_estimates
   track_in_two_views_of_one_centre_has_nan_covariance
+  angle_column_and_min_angle_flag
   house_every_observed_view_optimal_not_above_linear
   missing_points_file_exits_2_naming_it
   write_error_exits_1

@@ -673,6 +673,18 @@ t_robust_leaves_out_the_wrong_view_and_names_it() {
     expect_usage_error "--max-rejected alone" triangulate $(cams 6) --max-rejected 1 n6.txt
     # shellcheck disable=SC2046
     expect_usage_error "both rules" triangulate $(cams 6) --robust 3 --robust-sigma 1 n6.txt
+    # With issue 21's columns and flag: angle_deg after views,rejected, and
+    # small_angle outranks views_left_out, whose rejected column stays.
+    # shellcheck disable=SC2046
+    run ra.csv err.txt triangulate $(cams 6) --robust 5 --angle --min-angle 180 bad6.txt
+    expect_rc 0 "--robust 5 --angle --min-angle 180"
+    [ "$(head -n 1 ra.csv)" = "$(head -n 1 plain.csv),views,rejected,angle_deg" ] ||
+        fail "--robust --angle: header is '$(head -n 1 ra.csv)'"
+    awk -F, 'NR > 1 {
+            want = (NR - 1) % 2 ? "small_angle,59,4" : "small_angle,63,0"
+            got = $6 "," $19 "," $20
+            if (got != want || $21 == "nan" || NF != 21) { printf "row %d: %s\n", NR - 1, $0; exit 1 }
+        }' ra.csv || fail "--robust --angle --min-angle: not small_angle with the rejected view"
 }
 
 # Issue 21, points 2 and 3: sigma has the core's range, the same on every
@@ -697,6 +709,42 @@ t_sigma_outside_its_range_is_a_usage_error_and_zero_estimates() {
         expect_rc 0 "--sigma $s"
         check_kcr $s n4.txt c.csv 4 cam0.P cam1.P cam2.P cam3.P || fail "--sigma $s: not sigma^2 (sum A^T A)^-1"
     done
+}
+
+# Issue 21, point 4: --angle adds angle_deg, the largest angle between the
+# track's rays, recomputed here from the centres (the P files are K [I | t],
+# centre -t); --min-angle flags the ok tracks below it as small_angle.
+t_angle_column_and_min_angle_flag() {
+    printf '600 0 500 100\n0 600 500 2500\n0 0 1 5\n' >c0.P
+    printf '600 0 500 2500\n0 600 500 2500\n0 0 1 5\n' >c1.P
+    printf '600 0 500 2530\n0 600 500 2500\n0 0 1 5\n' >c2.P
+    # X = (0.2, -0.1, 0.4) in views 0, 1, 2, then in views 1, 2 only (0.05 apart).
+    printf '77.9 488.7 522.4 488.8 525.9 488.9\n* * 522.3 488.9 525.8 488.8\n' >t.txt
+    run o.csv err.txt triangulate -c c0.P -c c1.P -c c2.P --angle --covariance t.txt
+    expect_rc 0 "--angle"
+    [ "$(head -n 1 o.csv | awk -F, '{ print $NF }')" = "angle_deg" ] || fail "header $(head -n 1 o.csv)"
+    awk -F, 'NR > 1 {
+            X = $1; Y = $2; Z = $3
+            split("4 0 -5 0 0 -5 -0.05 0 -5", C, " ")
+            best = -1
+            for (i = 0; i < 3; i++) for (j = i + 1; j < 3; j++) {
+                if (NR == 3 && i == 0) continue
+                ax = X - C[3*i+1]; ay = Y - C[3*i+2]; az = Z - C[3*i+3]
+                bx = X - C[3*j+1]; by = Y - C[3*j+2]; bz = Z - C[3*j+3]
+                cx = ay*bz - az*by; cy = az*bx - ax*bz; cz = ax*by - ay*bx
+                a = atan2(sqrt(cx*cx + cy*cy + cz*cz), ax*bx + ay*by + az*bz) * 45 / atan2(1, 1)
+                if (a > best) best = a
+            }
+            d = $NF - best; if (d < 0) d = -d
+            if (!(d <= 1e-9 * best)) { printf "row %d: angle %s, recomputed %.17g\n", NR, $NF, best; exit 1 }
+        }' o.csv || fail "angle_deg is not the largest angle between the rays"
+    [ "$(awk -F, 'NR > 1 { printf "%s ", $6 }' o.csv)" = "ok ok " ] || fail "statuses without --min-angle"
+    run o.csv err.txt triangulate -c c0.P -c c1.P -c c2.P --min-angle 2 t.txt
+    expect_rc 0 "--min-angle 2"
+    [ "$(awk -F, 'NR > 1 { printf "%s ", $6 }' o.csv)" = "ok small_angle " ] ||
+        fail "statuses with --min-angle 2: $(awk -F, 'NR > 1 { printf "%s ", $6 }' o.csv)"
+    expect_usage_error "--min-angle 181" triangulate -c c0.P -c c1.P -c c2.P --min-angle 181 t.txt
+    grep -q "min-angle must be from 0 to 180 degrees" err.txt || fail "the rule is not quoted: $(cat err.txt)"
 }
 
 # Issue 21, point 1: a track seen only in two views of one centre (cameras

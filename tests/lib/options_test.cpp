@@ -80,6 +80,14 @@ std::vector<Case> cases()
         [](optri_options_t &o) { o.sigma_px = OPTRI_SIGMA_MIN; });
     add("sigma_px at the top of its range", OPTRI_OPTION_NONE,
         [](optri_options_t &o) { o.sigma_px = OPTRI_SIGMA_MAX; });
+    add("min_angle_deg 180", OPTRI_OPTION_NONE, [](optri_options_t &o) { o.min_angle_deg = 180; });
+    add("min_angle_deg 2", OPTRI_OPTION_NONE, [](optri_options_t &o) { o.min_angle_deg = 2; });
+    add("min_angle_deg -1e-300", OPTRI_OPTION_MIN_ANGLE_DEG,
+        [](optri_options_t &o) { o.min_angle_deg = -1e-300; });
+    add("min_angle_deg above 180", OPTRI_OPTION_MIN_ANGLE_DEG,
+        [](optri_options_t &o) { o.min_angle_deg = 180.00000000001; });
+    add("min_angle_deg NaN", OPTRI_OPTION_MIN_ANGLE_DEG,
+        [](optri_options_t &o) { o.min_angle_deg = kNaN; });
     // Two bad fields: the first in the enum's order is named.
     add("bad solver and tol", OPTRI_OPTION_SOLVER, [](optri_options_t &o) {
         o.solver = static_cast<optri_solver_t>(9);
@@ -158,10 +166,10 @@ START_TEST(names_and_rules_make_a_sentence_for_every_field)
     const optri_option_t fields[] = {
         OPTRI_OPTION_METHOD, OPTRI_OPTION_SOLVER,    OPTRI_OPTION_MAX_ITERATIONS,
         OPTRI_OPTION_TOL,    OPTRI_OPTION_N_THREADS, OPTRI_OPTION_SIGMA_PX,
-        OPTRI_OPTION_F0};
-    const char *names[] = {"method",   "solver", "max_iterations", "tol", "n_threads",
-                           "sigma_px", "f0"};
-    for (int i = 0; i < 7; ++i) {
+        OPTRI_OPTION_MIN_ANGLE_DEG, OPTRI_OPTION_F0};
+    const char *names[] = {"method",   "solver",        "max_iterations", "tol", "n_threads",
+                           "sigma_px", "min_angle_deg", "f0"};
+    for (int i = 0; i < 8; ++i) {
         ck_assert_str_eq(optri_option_name(fields[i]), names[i]);
         ck_assert_msg(std::strncmp(optri_option_rule(fields[i]), "must be ", 8) == 0, "%s: '%s'",
                       names[i], optri_option_rule(fields[i]));

@@ -189,7 +189,8 @@ START_TEST(triangulation_angle_is_the_largest_angle_between_the_rays)
     const int N = OPTRI_MAX_VIEWS < 6 ? OPTRI_MAX_VIEWS : 6;
     Rng rng(2105);
     for (int trial = 0; trial < 50; ++trial) {
-        const Config c = random_config(rng, N, trial % 2 ? Family::generic : Family::short_baseline);
+        const Family fam = trial % 2 ? Family::generic : Family::short_baseline;
+        const Config c = random_config(rng, N, fam);
         optri_status_t st;
         const optri_rig_t rig = make_rig(c.P, OPTRI_DEFAULT_F0, &st);
         Points2 x = c.x;
@@ -214,7 +215,8 @@ START_TEST(triangulation_angle_is_the_largest_angle_between_the_rays)
         out.angle_deg = &ang;
         double xa[OPTRI_MAX_VIEWS][2];
         to_array(x, xa);
-        ck_assert_int_eq(optri_rig_triangulate_points(&rig, nullptr, 1, xa, nullptr, &out), OPTRI_OK);
+        ck_assert_int_eq(optri_rig_triangulate_points(&rig, nullptr, 1, xa, nullptr, &out),
+                         OPTRI_OK);
         ck_assert_msg(ang == r.angle_deg, "trial %d: lean %.17g, result %.17g", trial, ang,
                       r.angle_deg);
     }
@@ -233,6 +235,25 @@ START_TEST(triangulation_angle_is_the_largest_angle_between_the_rays)
     const optri_result_t inf = triangulate(rig, optri_options_default(), far);
     ck_assert_int_eq(inf.status, OPTRI_DEGENERATE);
     ck_assert_msg(inf.angle_deg == 0.0, "angle at infinity %.17g", inf.angle_deg);
+
+    // The opt-in flag (COLMAP's min_tri_angle): an ok point below the angle
+    // is small_angle, the same point and outputs otherwise; off by default.
+    const Points2 x = project_all(P, {0.0, 0.0, 0.0});
+    optri_options_t opt = optri_options_default();
+    ck_assert_int_eq(triangulate(rig, opt, x).status, OPTRI_OK);
+    opt.min_angle_deg = 1.0;
+    const optri_result_t flagged = triangulate(rig, opt, x);
+    ck_assert_int_eq(flagged.status, OPTRI_SMALL_ANGLE);
+    ck_assert_str_eq(optri_status_str(flagged.status), "small_angle");
+    ck_assert(flagged.X_world[2] == r.X_world[2] && flagged.err_px2 == r.err_px2);
+    opt.min_angle_deg = 0.2;
+    ck_assert_int_eq(triangulate(rig, opt, x).status, OPTRI_OK);
+    // A point flagged otherwise keeps its status.
+    opt.min_angle_deg = 180.0;
+    ck_assert_int_eq(triangulate(rig, opt, far).status, OPTRI_DEGENERATE);
+    // Its covariance is still given: the point is determined.
+    double V[3][3];
+    ck_assert_int_eq(optri_rig_covariance(&rig, &flagged, 1.0, V, nullptr), OPTRI_OK);
 }
 END_TEST
 

@@ -23,6 +23,7 @@ static const struct {
     {OPTRI_DEGENERATE, "degenerate"},
     {OPTRI_VIEWS_LEFT_OUT, "views_left_out"},
     {OPTRI_NO_INLIERS, "no_inliers"},
+    {OPTRI_SMALL_ANGLE, "small_angle"},
     {OPTRI_ERR_NULL, "null_argument"},
     {OPTRI_ERR_SIZE, "bad_size"},
     {OPTRI_ERR_NONFINITE, "non_finite"},
@@ -53,7 +54,7 @@ END_TEST
 
 START_TEST(codes_outside_the_enum_are_unknown_never_null)
 {
-    const int others[] = {6, 7, -7, -8, 42, -99, INT_MIN, INT_MAX};
+    const int others[] = {7, 8, -7, -8, 42, -99, INT_MIN, INT_MAX};
     for (size_t i = 0; i < sizeof others / sizeof others[0]; ++i) {
         const char *w = optri_status_str((optri_status_t)others[i]);
         ck_assert_ptr_nonnull(w);

@@ -58,8 +58,9 @@ START_TEST(nan_pairs_are_missing_views_and_give_the_answer_of_the_views_present)
         }
     }
     std::vector<cv::Mat> xs(x.begin(), x.end());
-    cv::Mat X, err, st;
-    optri::triangulatePoints(xs, P, X, optri::TriangulationOptions(), err, st);
+    cv::Mat X, err, st, its, ang;
+    optri::triangulatePoints(xs, P, X, optri::TriangulationOptions(), err, st, its, cv::noArray(),
+                             cv::noArray(), ang);
     ck_assert_int_eq(X.rows, 3);
     ck_assert_int_eq(X.cols, n);
 
@@ -67,7 +68,7 @@ START_TEST(nan_pairs_are_missing_views_and_give_the_answer_of_the_views_present)
     optri_status_t rst;
     const optri_rig_t rig = make_rig(c.P, OPTRI_DEFAULT_F0, &rst);
     ck_assert_int_eq(rst, OPTRI_OK);
-    std::vector<double> xa(static_cast<size_t>(n) * N * 2), Xc(n * 3), Ec(n);
+    std::vector<double> xa(static_cast<size_t>(n) * N * 2), Xc(n * 3), Ec(n), Ac(n);
     std::vector<optri_status_t> Sc(n);
     for (int i = 0; i < n; ++i)
         for (int k = 0; k < N; ++k)
@@ -76,6 +77,7 @@ START_TEST(nan_pairs_are_missing_views_and_give_the_answer_of_the_views_present)
     out.X_world = reinterpret_cast<double(*)[3]>(Xc.data());
     out.err_px2 = Ec.data();
     out.status = Sc.data();
+    out.angle_deg = Ac.data();
     const optri_options_t opt = optri_options_default();
     ck_assert_int_eq(optri_rig_triangulate_points(&rig, &opt, n,
                                                   reinterpret_cast<const double(*)[2]>(xa.data()),
@@ -87,6 +89,7 @@ START_TEST(nan_pairs_are_missing_views_and_give_the_answer_of_the_views_present)
         for (int r = 0; r < 3; ++r)
             ck_assert_msg(X.at<double>(r, i) == Xc[i * 3 + r], "point %d: C API differs", i);
         ck_assert(err.at<double>(0, i) == Ec[i]);
+        ck_assert(ang.at<double>(0, i) == Ac[i] && Ac[i] > 0.0); // the angle, as the C API's
         // The same form on a rig of the observed cameras only.
         std::vector<cv::Mat> Ps, xsub;
         for (int k = 0; k < N; ++k)
@@ -114,11 +117,51 @@ START_TEST(nan_pairs_are_missing_views_and_give_the_answer_of_the_views_present)
 }
 END_TEST
 
+/* Issue 21, point 4: options.minAngleDeg is the core's opt-in flag; the
+ * angles output is each point's triangulation angle, in both forms. */
+START_TEST(min_angle_flags_points_below_it_and_angles_are_reported)
+{
+    Rng rng(2106);
+    const Config c = random_config(rng, 3, Family::generic, 1.0, 1.0);
+    std::vector<cv::Mat> P, x;
+    for (int k = 0; k < 3; ++k) {
+        P.push_back(to_mat(c.P[k]));
+        x.push_back(cv::Mat(to_mat(Points2{c.x[k]})));
+    }
+    cv::Mat X, err, st, its, ang;
+    optri::TriangulationOptions o;
+    optri::triangulatePoints(x, P, X, o, err, st, its, cv::noArray(), cv::noArray(), ang);
+    ck_assert_int_eq(st.at<int>(0, 0), OPTRI_OK);
+    const double a = ang.at<double>(0, 0);
+    o.minAngleDeg = a * 1.01;
+    optri::triangulatePoints(x, P, X, o, err, st);
+    ck_assert_int_eq(st.at<int>(0, 0), OPTRI_SMALL_ANGLE);
+    ck_assert(optri::statusName(st.at<int>(0, 0)) == "small_angle");
+    o.minAngleDeg = a * 0.99;
+    optri::triangulatePoints(x, P, X, o, err, st);
+    ck_assert_int_eq(st.at<int>(0, 0), OPTRI_OK);
+    cv::Mat X4, a2;
+    optri::triangulatePoints(P[0], P[1], x[0], x[1], X4, optri::TriangulationOptions(),
+                             cv::noArray(), cv::noArray(), cv::noArray(), a2);
+    ck_assert(a2.cols == 1 && a2.at<double>(0, 0) > 0.0);
+    o.minAngleDeg = -1.0;
+    bool thrown = false;
+    try {
+        optri::triangulatePoints(x, P, X, o);
+    } catch (const cv::Exception &e) {
+        thrown = e.code == cv::Error::StsOutOfRange &&
+                 e.err.find("options.minAngleDeg must be from 0 to 180") != std::string::npos;
+    }
+    ck_assert_msg(thrown, "minAngleDeg -1 was not refused with the core's rule");
+}
+END_TEST
+
 int main()
 {
     Suite *s = suite_create("partial_tracks");
     TCase *tc = make_tcase("partial_tracks");
     tcase_add_test(tc, nan_pairs_are_missing_views_and_give_the_answer_of_the_views_present);
+    tcase_add_test(tc, min_angle_flags_points_below_it_and_angles_are_reported);
     suite_add_tcase(s, tc);
     return run_suite(s);
 }

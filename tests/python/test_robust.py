@@ -89,3 +89,21 @@ def test_bad_rules_name_the_option(kwargs, message, rng):
 def test_the_new_statuses_have_the_core_words():
     assert Status.VIEWS_LEFT_OUT.description == "views_left_out"
     assert Status.NO_INLIERS.description == "no_inliers"
+
+
+def test_small_angle_outranks_views_left_out_and_rejected_still_names_them(rng):
+    """Issues 17 and 21 together: with both a rule and min_angle, a point
+    answered from a subset whose rays meet below min_angle is SMALL_ANGLE
+    (the opt-in flag the caller asked for), its rejected still the wrong
+    view; the same point, X and angle as with the rule alone."""
+    Ps, xs, bad = scene(rng)
+    alone = optri.triangulate(Ps, xs, robust=5.0)
+    both = optri.triangulate(Ps, xs, robust=5.0, min_angle=180.0)
+    assert (alone.status[bad] == Status.VIEWS_LEFT_OUT).all()
+    assert (both.status[bad] == Status.SMALL_ANGLE).all()
+    assert (both.status[~bad] == Status.SMALL_ANGLE).all()
+    np.testing.assert_array_equal(both.rejected, alone.rejected)
+    np.testing.assert_array_equal(both.views, alone.views)
+    np.testing.assert_array_equal(both.points, alone.points)
+    np.testing.assert_array_equal(both.angle_deg, alone.angle_deg)
+    assert Status.SMALL_ANGLE == 6

@@ -521,3 +521,21 @@ def test_covariance_matches_the_monte_carlo_spread_at_wide_angles_only(n, rng):
             assert 0.9 < ratio < 1.1 and abs(outside - 0.05) < 0.012, (ratio, outside)
         else:
             assert ratio > 2 and outside > 0.1, (ratio, outside)
+
+
+def test_min_angle_flags_ok_points_whose_rays_meet_below_it(rng):
+    # Issue 21, point 4: the opt-in flag, COLMAP's min_tri_angle; the same
+    # points otherwise, and the core's rule in the message.
+    Ps = _line_rig(3, 0.5)
+    xs = [project(P, np.zeros((1, 3)))[0] + rng.normal(0, 1.0, (200, 2)) for P in Ps]
+    plain = optri.triangulate(Ps, xs)
+    flagged = optri.triangulate(Ps, xs, min_angle=2.0)
+    ok = plain.status == Status.OK
+    assert ok.all()
+    assert (flagged.status[plain.angle_deg < 2.0] == Status.SMALL_ANGLE).all()
+    assert Status(6).description == "small_angle"
+    np.testing.assert_array_equal(flagged.points, plain.points)
+    assert (optri.triangulate(Ps, xs, min_angle=0.01).status == Status.OK).all()
+    for bad in (-1.0, 181.0, np.nan):
+        with pytest.raises(ValueError, match=r"min_angle must be from 0 to 180 degrees"):
+            optri.triangulate(Ps, xs, min_angle=bad)

@@ -266,9 +266,17 @@ void writeInts(const std::vector<int> &v, cv::OutputArray out)
 }
 
 void writeReports(const std::vector<double> &err, const std::vector<int> &status,
-                  const std::vector<int> &iters, cv::OutputArray errors, cv::OutputArray statuses,
-                  cv::OutputArray iterations)
+                  const std::vector<int> &iters, const std::vector<double> &angle,
+                  cv::OutputArray errors, cv::OutputArray statuses, cv::OutputArray iterations,
+                  cv::OutputArray angles)
 {
+    const int na = static_cast<int>(angle.size());
+    if (angles.needed()) {
+        angles.create(1, na, CV_64F);
+        if (na > 0) {
+            cv::Mat(1, na, CV_64F, const_cast<double *>(angle.data())).copyTo(angles.getMat());
+        }
+    }
     const int n = static_cast<int>(err.size());
     if (errors.needed()) {
         errors.create(1, n, CV_64F);

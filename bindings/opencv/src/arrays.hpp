@@ -97,8 +97,9 @@ void writePoints(const cv::Mat_<double> &xy, const Points &like, cv::OutputArray
 void writeInts(const std::vector<int> &v, cv::OutputArray out);
 
 void writeReports(const std::vector<double> &err, const std::vector<int> &status,
-                  const std::vector<int> &iters, cv::OutputArray errors, cv::OutputArray statuses,
-                  cv::OutputArray iterations);
+                  const std::vector<int> &iters, const std::vector<double> &angle,
+                  cv::OutputArray errors, cv::OutputArray statuses, cv::OutputArray iterations,
+                  cv::OutputArray angles);
 
 /* --- template body ----------------------------------------------------- */
 

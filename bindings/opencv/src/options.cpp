@@ -34,6 +34,7 @@ TriangulationOptions::TriangulationOptions()
     robustPx = d.robust_px;
     confidence = d.confidence;
     maxRejected = d.max_rejected;
+    minAngleDeg = d.min_angle_deg;
 }
 
 std::string statusName(int status)
@@ -56,6 +57,7 @@ optri_options_t coreOptions(const TriangulationOptions &options, const char *fn)
     o.robust_px = options.robustPx;
     o.confidence = options.confidence;
     o.max_rejected = options.maxRejected;
+    o.min_angle_deg = options.minAngleDeg;
     // The core's check and rule; only the spelling of the field is ours.
     const optri_option_t bad = optri_options_check(&o);
     if (bad != OPTRI_OPTION_NONE) {
@@ -88,6 +90,9 @@ optri_options_t coreOptions(const TriangulationOptions &options, const char *fn)
             break;
         case OPTRI_OPTION_MAX_REJECTED:
             s << "maxRejected " << optri_option_rule(bad) << " (got " << o.max_rejected;
+            break;
+        case OPTRI_OPTION_MIN_ANGLE_DEG:
+            s << "minAngleDeg " << optri_option_rule(bad) << " (got " << o.min_angle_deg;
             break;
         default:
             s << optri_option_name(bad) << " " << optri_option_rule(bad) << " (got ?";

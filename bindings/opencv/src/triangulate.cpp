@@ -24,8 +24,9 @@ struct Reports {
     std::vector<int> iters;
     std::vector<int> views;    // bit masks, as CV_32S
     std::vector<int> rejected;
+    std::vector<double> angle;
 
-    explicit Reports(int n) : err(n), status(n), iters(n), views(n), rejected(n) {}
+    explicit Reports(int n) : err(n), status(n), iters(n), views(n), rejected(n), angle(n) {}
     void take(int i, const optri_result_t &r)
     {
         err[i] = r.err_px2;
@@ -33,6 +34,7 @@ struct Reports {
         iters[i] = r.iterations;
         views[i] = static_cast<int>(r.views);
         rejected[i] = static_cast<int>(r.rejected);
+        angle[i] = r.angle_deg;
     }
 };
 
@@ -108,7 +110,7 @@ void run(int nv, const double P[][3][4], const std::vector<Points> &views,
 void twoView(cv::InputArray projMatr1, cv::InputArray projMatr2, cv::InputArray projPoints1,
              cv::InputArray projPoints2, cv::OutputArray points4D,
              const TriangulationOptions &options, cv::OutputArray errors, cv::OutputArray statuses,
-             cv::OutputArray iterations)
+             cv::OutputArray iterations, cv::OutputArray angles)
 {
     const std::vector<std::string> matrix_names = {"projMatr1", "projMatr2"};
     const std::vector<std::string> point_names = {"projPoints1", "projPoints2"};
@@ -134,13 +136,14 @@ void twoView(cv::InputArray projMatr1, cv::InputArray projMatr2, cv::InputArray 
     } else {
         X.convertTo(points4D, depth);
     }
-    detail::writeReports(rep.err, rep.status, rep.iters, errors, statuses, iterations);
+    detail::writeReports(rep.err, rep.status, rep.iters, rep.angle, errors, statuses, iterations,
+                         angles);
 }
 
 void nView(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
            cv::OutputArray points3d, const TriangulationOptions &options, cv::OutputArray errors,
            cv::OutputArray statuses, cv::OutputArray iterations, cv::OutputArray used,
-           cv::OutputArray rejected)
+           cv::OutputArray rejected, cv::OutputArray angles)
 {
     if (!isListOfArrays(points2d)) {
         CV_Error(cv::Error::StsBadArg, std::string(kFn) +
@@ -186,7 +189,8 @@ void nView(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_ma
     } else {
         X.copyTo(points3d);
     }
-    detail::writeReports(rep.err, rep.status, rep.iters, errors, statuses, iterations);
+    detail::writeReports(rep.err, rep.status, rep.iters, rep.angle, errors, statuses, iterations,
+                         angles);
     detail::writeInts(rep.views, used);
     detail::writeInts(rep.rejected, rejected);
 }
@@ -198,32 +202,33 @@ void triangulatePoints(cv::InputArray projMatr1, cv::InputArray projMatr2,
                        cv::OutputArray points4D)
 {
     twoView(projMatr1, projMatr2, projPoints1, projPoints2, points4D, TriangulationOptions(),
-            cv::noArray(), cv::noArray(), cv::noArray());
+            cv::noArray(), cv::noArray(), cv::noArray(), cv::noArray());
 }
 
 void triangulatePoints(cv::InputArray projMatr1, cv::InputArray projMatr2,
                        cv::InputArray projPoints1, cv::InputArray projPoints2,
                        cv::OutputArray points4D, const TriangulationOptions &options,
-                       cv::OutputArray errors, cv::OutputArray statuses, cv::OutputArray iterations)
+                       cv::OutputArray errors, cv::OutputArray statuses, cv::OutputArray iterations,
+                       cv::OutputArray angles)
 {
     twoView(projMatr1, projMatr2, projPoints1, projPoints2, points4D, options, errors, statuses,
-            iterations);
+            iterations, angles);
 }
 
 void triangulatePoints(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
                        cv::OutputArray points3d)
 {
     nView(points2d, projection_matrices, points3d, TriangulationOptions(), cv::noArray(),
-          cv::noArray(), cv::noArray(), cv::noArray(), cv::noArray());
+          cv::noArray(), cv::noArray(), cv::noArray(), cv::noArray(), cv::noArray());
 }
 
 void triangulatePoints(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
                        cv::OutputArray points3d, const TriangulationOptions &options,
                        cv::OutputArray errors, cv::OutputArray statuses, cv::OutputArray iterations,
-                       cv::OutputArray views, cv::OutputArray rejected)
+                       cv::OutputArray views, cv::OutputArray rejected, cv::OutputArray angles)
 {
     nView(points2d, projection_matrices, points3d, options, errors, statuses, iterations, views,
-          rejected);
+          rejected, angles);
 }
 
 } // namespace optri

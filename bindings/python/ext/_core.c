@@ -69,10 +69,11 @@ static PyArrayObject *as_double(PyObject *obj, const char *what, int ndim)
  * message, the rule, is the core's). */
 static const char *option_name(optri_option_t f)
 {
-    return f == OPTRI_OPTION_N_THREADS    ? "threads"
-           : f == OPTRI_OPTION_SIGMA_PX   ? "sigma"
-           : f == OPTRI_OPTION_ROBUST_PX  ? "robust"
-                                          : optri_option_name(f);
+    return f == OPTRI_OPTION_N_THREADS        ? "threads"
+           : f == OPTRI_OPTION_SIGMA_PX       ? "sigma"
+           : f == OPTRI_OPTION_ROBUST_PX      ? "robust"
+           : f == OPTRI_OPTION_MIN_ANGLE_DEG ? "min_angle"
+                                              : optri_option_name(f);
 }
 
 /* ValueError "<name> <the core's rule>, got <repr(value)>". */
@@ -272,7 +273,8 @@ static void raise_rig(const optri_rig_t *rig, optri_status_t st, optri_method_t 
 
 PyDoc_STRVAR(triangulate_doc,
              "triangulate(Ps, x, method, f0, solver, max_iterations, tol, threads,\n"
-             "            names=None, fallback=False, covariance=False, sigma=0.0)\n"
+             "            names=None, fallback=False, covariance=False, sigma=0.0,\n"
+             "            min_angle=0.0)\n"
              "    -> (X, X_h, err_px2, status, iterations, corrected, method, views,\n"
              "        covariance, sigma, angle_deg)\n"
              "\n"
@@ -300,19 +302,20 @@ static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwar
 {
     static char *kwlist[] = {"Ps",  "x",       "method", "f0",       "solver",     "max_iterations",
                              "tol", "threads", "names",  "fallback", "covariance", "sigma",
-                             "robust", "robust_px", "confidence", "max_rejected", NULL};
+                             "robust", "robust_px", "confidence", "max_rejected",
+                             "min_angle", NULL};
     PyObject *Ps_obj, *x_obj, *method_obj, *solver_obj, *iter_obj, *threads_obj;
-    PyObject *f0_obj, *names = Py_None, *sigma_obj = NULL;
+    PyObject *f0_obj, *names = Py_None, *sigma_obj = NULL, *angle_obj = NULL;
     PyObject *robust_obj = NULL, *robust_px_obj = NULL, *confidence_obj = NULL,
              *max_rejected_obj = NULL;
     int fallback = 0, want_cov = 0;
     double tol;
     (void)self;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOOOdO|OppOOOOO:triangulate", kwlist,
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOOOOOdO|OppOOOOOO:triangulate", kwlist,
                                      &Ps_obj, &x_obj, &method_obj, &f0_obj, &solver_obj, &iter_obj,
                                      &tol, &threads_obj, &names, &fallback, &want_cov, &sigma_obj,
                                      &robust_obj, &robust_px_obj, &confidence_obj,
-                                     &max_rejected_obj))
+                                     &max_rejected_obj, &angle_obj))
         return NULL;
     /* The options, range-checked by the core. */
     optri_options_t opt = optri_options_default();
@@ -351,6 +354,11 @@ static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwar
     }
     if (max_rejected_obj && !int_option(max_rejected_obj, "max_rejected", &opt.max_rejected))
         return NULL;
+    if (angle_obj) {
+        opt.min_angle_deg = PyFloat_AsDouble(angle_obj);
+        if (opt.min_angle_deg == -1.0 && PyErr_Occurred())
+            return NULL;
+    }
     const optri_option_t bad = optri_options_check(&opt);
     if (bad != OPTRI_OPTION_NONE) {
         PyObject *v = bad == OPTRI_OPTION_METHOD           ? method_obj
@@ -362,6 +370,7 @@ static PyObject *core_triangulate(PyObject *self, PyObject *args, PyObject *kwar
                       : bad == OPTRI_OPTION_ROBUST_PX      ? robust_px_obj
                       : bad == OPTRI_OPTION_CONFIDENCE     ? confidence_obj
                       : bad == OPTRI_OPTION_MAX_REJECTED   ? max_rejected_obj
+                      : bad == OPTRI_OPTION_MIN_ANGLE_DEG  ? angle_obj
                                                            : NULL;
         PyObject *tol_obj = v ? NULL : PyFloat_FromDouble(tol);
         if (!v && !tol_obj)

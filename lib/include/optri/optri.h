@@ -147,7 +147,9 @@ typedef struct optri_options {
      * optri_points_out_t.covariance): the standard deviation of each image
      * coordinate, in pixels, 0 or from OPTRI_SIGMA_MIN to OPTRI_SIGMA_MAX.
      * 0 (the default): estimated for each point from its own residual,
-     * sigma^2 = err_px2 / (2n - 3) for n views. */
+     * sigma^2 = err_px2 / (2n - 3) for n views -- a noisy estimate: with
+     * two views (X - X_true)^T V^-1 (X - X_true) has an infinite mean, with
+     * three a mean of 9 (README, "Measured results"). */
     double sigma_px;
     /* Robust tracks (optri_robust_t): the rule, default OPTRI_ROBUST_OFF. */
     optri_robust_t robust;
@@ -162,6 +164,14 @@ typedef struct optri_options {
      * failing n-view point to sum_{r=1..max_rejected} C(n, r) solves of
      * view subsets (136 at n = 16 with the default). */
     int max_rejected;
+    /* Opt-in flag of points whose rays meet at a small angle, degrees, 0 to
+     * 180: a point that would be OPTRI_OK (or OPTRI_VIEWS_LEFT_OUT, its
+     * `rejected` kept) and whose triangulation angle
+     * (optri_result_t.angle_deg) is below it is OPTRI_SMALL_ANGLE instead,
+     * as COLMAP's min_tri_angle.  0 (the default): no flag.  Its first-order
+     * covariance underestimates the spread by more than 2x below about 1
+     * degree at sigma = 1 px and range 5 (lib/doc/math.md, "Covariance"). */
+    double min_angle_deg;
 } optri_options_t;
 
 /* The defaults described above. */
@@ -181,7 +191,8 @@ typedef enum optri_option {
     OPTRI_OPTION_ROBUST,
     OPTRI_OPTION_ROBUST_PX,
     OPTRI_OPTION_CONFIDENCE,
-    OPTRI_OPTION_MAX_REJECTED
+    OPTRI_OPTION_MAX_REJECTED,
+    OPTRI_OPTION_MIN_ANGLE_DEG
 } optri_option_t;
 
 /*
@@ -441,6 +452,11 @@ typedef struct optri_result {
  *   OPTRI_NO_INLIERS     no set of two or more views passes (two views
  *                        that disagree: which one is wrong cannot be
  *                        told): res is the point of all the views;
+ *   with opt->min_angle_deg > 0 also
+ *   OPTRI_SMALL_ANGLE    a point that would be OPTRI_OK (or, with a
+ *                        rule, OPTRI_VIEWS_LEFT_OUT: res->rejected still
+ *                        names the views left out) whose res->angle_deg is
+ *                        below it (the same point and outputs);
  *   OPTRI_ERR_NULL, OPTRI_ERR_NONFINITE (a coordinate is Inf, or one of a
  *   pair is NaN), OPTRI_ERR_SIZE (fewer than two views observed),
  *   OPTRI_ERR_OPTION (optri_options_check() names the field),

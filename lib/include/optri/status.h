@@ -48,8 +48,16 @@ typedef enum optri_status {
     OPTRI_VIEWS_LEFT_OUT = 4, /* some views failed the rule and were left out:
                                  the point, OK otherwise, is that of the
                                  passing views (result.views, .rejected)    */
-    OPTRI_NO_INLIERS = 5      /* no set of two or more views passes the rule:
+    OPTRI_NO_INLIERS = 5,     /* no set of two or more views passes the rule:
                                  the point of all the views, flagged        */
+    /* The opt-in angle flag (optri_options_t.min_angle_deg) only. */
+    OPTRI_SMALL_ANGLE = 6     /* asked for only (opt.min_angle_deg > 0): an
+                                 otherwise ok point whose rays meet at less
+                                 than that angle; X is the optimum, its
+                                 first-order covariance optimistic (COLMAP's
+                                 min_tri_angle).  It outranks
+                                 OPTRI_VIEWS_LEFT_OUT: result.rejected still
+                                 names the views the rule left out           */
 } optri_status_t;
 
 /* A short lower-case name for s, e.g. "ok", "not_converged", "bad_input"

@@ -106,6 +106,10 @@ struct OPTRI_OPENCV_API TriangulationOptions {
     double robustPx;   /* the threshold (Px) or sigma (Chi2), pixels, > 0  */
     double confidence; /* Chi2: in (0, 1), default 0.999                  */
     int maxRejected;   /* the most views a point may lose, default 2       */
+    double minAngleDeg; /* opt-in flag, degrees (0: off, the default; to
+                           180): a point that would be ok and whose rays
+                           meet below this angle gets status small_angle
+                           (OPTRI_SMALL_ANGLE), as COLMAP's min_tri_angle */
 
     TriangulationOptions();
 };
@@ -142,10 +146,14 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray
  * @param[out] errors      1xN CV_64F: sum over both views of the squared
  *                         distance between observed and corrected point, px^2.
  * @param[out] statuses    1xN CV_32S: optri_status_t of each point (0 ok,
- *                         1 not converged, 2 behind a camera, 3 degenerate);
+ *                         1 not converged, 2 behind a camera, 3 degenerate,
+ *                         4 small angle: only with options.minAngleDeg);
  *                         see statusName().
  * @param[out] iterations  1xN CV_32S: correction iterations (0 for Linear).
- * Any of the three may be cv::noArray().
+ * @param[out] angles      1xN CV_64F: the triangulation angle of each point,
+ *                         the largest angle between its rays, degrees (0 at
+ *                         infinity); optri_result_t.angle_deg.
+ * Any of the four may be cv::noArray().
  */
 OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray projMatr2,
                                         cv::InputArray projPoints1, cv::InputArray projPoints2,
@@ -153,7 +161,8 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray
                                         const TriangulationOptions &options,
                                         cv::OutputArray errors = cv::noArray(),
                                         cv::OutputArray statuses = cv::noArray(),
-                                        cv::OutputArray iterations = cv::noArray());
+                                        cv::OutputArray iterations = cv::noArray(),
+                                        cv::OutputArray angles = cv::noArray());
 
 /*
  * Triangulation from two or more views, with the signature and the 3xN CV_64F
@@ -198,14 +207,17 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArrayOfArrays points2d,
  * the optimal method's, optri_method_max_views()) falls back to
  * Method::Linear; the iteration count 0 then shows it.  views and rejected
  * (1 x N CV_32S) are the bit masks (bit k: view k) of the views each point
- * used and of those options.robust left out (0 without a rule).
+ * used and of those options.robust left out (0 without a rule); angles
+ * (1 x N CV_64F) their triangulation angles, as in the two-view options
+ * overload.
  */
 OPTRI_OPENCV_API void
 triangulatePoints(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
                   cv::OutputArray points3d, const TriangulationOptions &options,
                   cv::OutputArray errors = cv::noArray(), cv::OutputArray statuses = cv::noArray(),
                   cv::OutputArray iterations = cv::noArray(), cv::OutputArray views = cv::noArray(),
-                  cv::OutputArray rejected = cv::noArray());
+                  cv::OutputArray rejected = cv::noArray(),
+                  cv::OutputArray angles = cv::noArray());
 
 /*
  * Optimal correction of matches for a fundamental matrix, with the contract

@@ -30,6 +30,7 @@ class Status(enum.IntEnum):
     DEGENERATE = 3         #: parallel rays, coincident centres, point at infinity
     VIEWS_LEFT_OUT = 4     #: the outlier rule left out the views of ``rejected``
     NO_INLIERS = 5         #: no set of two or more views passes the outlier rule
+    SMALL_ANGLE = 6        #: only with min_angle: ok, but the rays meet below it
 
     @property
     def description(self) -> str:

@@ -57,7 +57,12 @@ class TriangulationResult:
                     unless asked for.
         sigma_estimated: True when ``sigma_px`` is each point's own estimate
                     sqrt(err_px2 / (2n - 3)) for its n views, False when it is
-                    the caller's ``sigma``.
+                    the caller's ``sigma``.  An estimate from one point's
+                    residual is noisy: (X - X_true)^T V^-1 (X - X_true) is then
+                    3 F(3, 2n - 3), of infinite mean for two views (measured:
+                    mean 8.7e5, median 5.2, 42 % above the chi2(3) 95 % point)
+                    and mean 9 for three; give ``sigma`` when it is known
+                    (README, "Measured results").
         angle_deg:  (N,) float64, the triangulation angle: the largest angle
                     between two of the point's rays, degrees (COLMAP's); 0 at
                     infinity, NaN without a point.
@@ -114,6 +119,7 @@ def triangulate(
     robust_sigma: float | None = None,
     confidence: float | None = None,
     max_rejected: int | None = None,
+    min_angle: float | None = None,
 ) -> TriangulationResult:
     """Triangulate N points, each seen in two or more of V views.
 
@@ -169,6 +175,11 @@ def triangulate(
         max_rejected: the most views a point may lose (the cost of a failing
                  n-view point is up to sum C(n, r), r <= max_rejected, solves);
                  None: the core's 2.
+        min_angle: opt-in flag, degrees (0 to 180; None or 0: off): a point that
+                 would be ``Status.OK`` (or ``Status.VIEWS_LEFT_OUT``, its
+                 ``rejected`` kept) and whose ``angle_deg`` is below it is
+                 ``Status.SMALL_ANGLE`` instead (COLMAP's min_tri_angle), the
+                 core's ``min_angle_deg``.
 
     Returns:
         ``TriangulationResult`` with points (N, 3), err_px2 (N,), status (N,),
@@ -222,7 +233,7 @@ def triangulate(
                          f"(got sigma={sigma!r})")
     return run(P, x, method, f0, solver, max_iterations, tol, threads,
                covariance=bool(covariance), sigma=sigma, rule=rule,
-               confidence=confidence, max_rejected=max_rejected)
+               confidence=confidence, max_rejected=max_rejected, min_angle=min_angle)
 
 
 def _enum(value, table, name):
@@ -251,7 +262,7 @@ _ROBUST_OFF, _ROBUST_PX, _ROBUST_CHI2 = 0, 1, 2
 
 def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=None,
         names=None, covariance=False, sigma=None, rule=None, confidence=None,
-        max_rejected=None):
+        max_rejected=None, min_angle=None):
     """Call the C layer on checked arrays: P (V, 3, 4), x (N, V, 2) float64.
 
     The ranges of the options are checked by the core; this maps our names
@@ -279,6 +290,7 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         confidence=d["confidence"] if confidence is None else _real(confidence, "confidence"),
         max_rejected=d["max_rejected"] if max_rejected is None else _whole(max_rejected,
                                                                            "max_rejected"),
+        min_angle=0.0 if min_angle is None else _real(min_angle, "min_angle"),
     )
     X, Xh, err, status, iters, corr, used, views, cov, sig, rejected, angle = out
     return TriangulationResult(
