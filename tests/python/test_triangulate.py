@@ -387,12 +387,64 @@ def test_covariance_is_the_kcr_bound_with_the_given_or_the_estimated_sigma(rng):
     assert est.sigma_estimated
     np.testing.assert_allclose(est.sigma_px, np.sqrt(est.err_px2 / (2 * 5 - 3)), rtol=1e-12)
     np.testing.assert_allclose(est.covariance, kcr(Ps, est.points, est.sigma_px), rtol=1e-9)
-    for bad, exc in ((-1.0, ValueError), (0.0, ValueError), (np.inf, ValueError),
-                     ("1", TypeError)):
+    for bad, exc in ((-1.0, ValueError), (np.inf, ValueError), (1e-300, ValueError),
+                     (1e300, ValueError), (np.nan, ValueError), ("1", TypeError)):
         with pytest.raises(exc, match="sigma"):
             optri.triangulate(Ps, xs, covariance=True, sigma=bad)
     with pytest.raises(TypeError, match="covariance"):
         optri.triangulate(Ps, xs, covariance="yes")
+
+
+def test_sigma_follows_the_core_rule_as_the_cli_does(rng):
+    # Issue 21, point 3: sigma = 0 means "estimate" (as --sigma 0), a sigma
+    # without covariance=True is refused (as --sigma without --covariance),
+    # and the message for a refused sigma is the core's rule, which names
+    # the range and does not offer a value it refuses.
+    Ps, draw = ring_rig(4, rng)
+    X = draw(50)
+    xs = noisy_views(Ps, X, 1.0, rng)
+    est = optri.triangulate(Ps, xs, covariance=True)
+    zero = optri.triangulate(Ps, xs, covariance=True, sigma=0)
+    assert zero.sigma_estimated
+    np.testing.assert_array_equal(zero.covariance, est.covariance)
+    np.testing.assert_array_equal(zero.sigma_px, est.sigma_px)
+    with pytest.raises(ValueError, match="sigma .* covariance=True, which is not given"):
+        optri.triangulate(Ps, xs, sigma=0.5)
+    with pytest.raises(ValueError) as e:
+        optri.triangulate(Ps, xs, covariance=True, sigma=np.inf)
+    assert str(e.value) == ("sigma must be 0 (estimated from each point's residual) or from "
+                            "1e-6 to 1e6 pixels, got inf")
+    assert (optri.SIGMA_MIN, optri.SIGMA_MAX) == (1e-6, 1e6)
+    # Across the range the covariance is sigma^2 times numpy's KCR bound at sigma 1.
+    for sigma in (optri.SIGMA_MIN, 1.0, optri.SIGMA_MAX):
+        res = optri.triangulate(Ps, xs, covariance=True, sigma=sigma)
+        assert np.isfinite(res.covariance).all() and (res.covariance[:, 0, 0] > 0).all()
+        np.testing.assert_allclose(res.covariance, kcr(Ps, res.points, sigma), rtol=1e-9)
+
+
+def test_track_in_two_views_of_one_centre_has_nan_covariance(rng):
+    # Issue 21, point 1: two views sharing one centre fix no point; the
+    # status says degenerate and the covariance is NaN, sigma given or not.
+    def cam(C, target):
+        z = np.asarray(target, float) - C
+        z /= np.linalg.norm(z)
+        x = np.cross((0, 1, 0), z)
+        x /= np.linalg.norm(x)
+        R = np.vstack([x, np.cross(z, x), z])
+        K = np.array([[600.0, 0, 500], [0, 600, 500], [0, 0, 1]])
+        return K @ np.hstack([R, -R @ np.asarray(C, float).reshape(3, 1)])
+
+    C0 = np.array([0.0, 0, -5])
+    Ps = [cam(C0, (0, 0, 0)), cam(C0, (0.3, 0.1, 0)), cam(np.array([4.0, 0, -3]), (0, 0, 0)),
+          cam(np.array([-4.0, 1, -3]), (0, 0, 0))]
+    X = np.array([[0.2, -0.1, 0.4], [0.0, 0.1, 0.2]])
+    xs = noisy_views(Ps, X, 0.5, rng)
+    xs[2][0] = xs[3][0] = np.nan  # point 0: only the two views of one centre
+    for sigma in (0.5, None):
+        res = optri.triangulate(Ps, xs, covariance=True, sigma=sigma)
+        assert res.status[0] == Status.DEGENERATE and res.status[1] == Status.OK
+        assert np.isnan(res.covariance[0]).all() and np.isnan(res.sigma_px[0])
+        assert np.isfinite(res.covariance[1]).all()
 
 
 def test_covariance_is_honest_over_many_trials(rng):
@@ -410,3 +462,80 @@ def test_covariance_is_honest_over_many_trials(rng):
         e = res.points - X
         q = np.einsum("ni,nij,nj->n", e, np.linalg.inv(res.covariance), e)
         assert abs(q.mean() - want) <= 5 * np.sqrt(var / n), (sigma, q.mean(), want)
+
+
+def _line_rig(n, angle_deg, range_=5.0):
+    """n cameras on a line across the view, the outer two seeing the origin
+    at angle_deg from range_ (tests/bench/angle_bench.py's rig)."""
+    b = 2 * range_ * np.tan(np.radians(angle_deg) / 2)
+    K = np.array([[600.0, 0, 500], [0, 600, 500], [0, 0, 1]])
+    Ps = []
+    for x in np.linspace(-b / 2, b / 2, n):
+        C = np.array([x, 0.0, -range_])
+        z = -C / np.linalg.norm(C)
+        xa = np.cross((0, 1, 0), z)
+        xa /= np.linalg.norm(xa)
+        R = np.vstack([xa, np.cross(z, xa), z])
+        Ps.append(K @ np.hstack([R, -R @ C.reshape(3, 1)]))
+    return Ps
+
+
+def test_angle_deg_is_the_largest_angle_between_the_rays(rng):
+    # Issue 21, point 4: numpy's angle between the rays from each camera's
+    # centre (its null vector) to the returned point.
+    Ps, draw = ring_rig(6, rng)
+    X = draw(40)
+    xs = noisy_views(Ps, X, 1.0, rng)
+    xs[2][::3] = np.nan
+    res = optri.triangulate(Ps, xs)
+    C = [np.linalg.svd(P)[2][-1] for P in Ps]
+    C = [c[:3] / c[3] for c in C]
+    for i in range(len(X)):
+        rays = [res.points[i] - C[k] for k in range(6) if res.views[i] >> k & 1]
+        want = max(np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b)), a @ b))
+                   for j, a in enumerate(rays) for b in rays[j + 1:])
+        assert abs(res.angle_deg[i] - want) <= 1e-9 * want
+    # The cv2-style faces go through the same batch; a bad point has NaN.
+    xs[0][5] = (np.nan, 1.0)
+    assert np.isnan(optri.triangulate(Ps, xs).angle_deg[5])
+
+
+@pytest.mark.parametrize("n", [2, 4])
+def test_covariance_matches_the_monte_carlo_spread_at_wide_angles_only(n, rng):
+    # The covariance is first order: against the spread of 4000 noisy draws
+    # (sigma 1 px, range 5) it holds at 5 degrees and underestimates it
+    # by far more than 2x at 0.23 degrees (a 0.02 baseline), where every
+    # point is still ok -- the README's table (tests/bench/angle_bench.py).
+    for angle, honest in ((5.0, True), (0.23, False)):
+        Ps = _line_rig(n, angle)
+        draws = 4000
+        xs = [project(P, np.zeros((1, 3)))[0] + rng.normal(0, 1.0, (draws, 2)) for P in Ps]
+        res = optri.triangulate(Ps, xs, covariance=True, sigma=1.0)
+        assert (res.status == Status.OK).all()
+        np.testing.assert_allclose(np.median(res.angle_deg), angle, rtol=0.05)
+        e = res.points
+        ratio = np.trace(e.T @ e / draws) / np.trace(kcr(Ps, np.zeros((1, 3)), 1.0)[0])
+        q = np.einsum("ni,nij,nj->n", e, np.linalg.inv(res.covariance), e)
+        outside = np.mean(q > 7.814727903251178)
+        if honest:
+            assert 0.9 < ratio < 1.1 and abs(outside - 0.05) < 0.012, (ratio, outside)
+        else:
+            assert ratio > 2 and outside > 0.1, (ratio, outside)
+
+
+def test_min_angle_flags_ok_points_whose_rays_meet_below_it(rng):
+    # Issue 21, point 4: the opt-in flag, COLMAP's min_tri_angle; the same
+    # points otherwise, and the core's rule in the message.
+    Ps = _line_rig(3, 0.5)
+    xs = [project(P, np.zeros((1, 3)))[0] + rng.normal(0, 1.0, (200, 2)) for P in Ps]
+    plain = optri.triangulate(Ps, xs)
+    flagged = optri.triangulate(Ps, xs, min_angle=2.0)
+    ok = plain.status == Status.OK
+    assert ok.all()
+    assert (flagged.status[plain.angle_deg < 2.0] == Status.SMALL_ANGLE).all()
+    assert Status(6).description == "small_angle"
+    np.testing.assert_array_equal(flagged.points, plain.points)
+    assert (optri.triangulate(Ps, xs, min_angle=0.01).status == Status.OK).all()
+    for bad in (-1.0, 181.0, np.nan):
+        with pytest.raises(ValueError, match=r"min_angle must be from 0 to 180 degrees"):
+            optri.triangulate(Ps, xs, min_angle=bad)

@@ -19,7 +19,9 @@
  *    matrices are refused with a message, never silently reinterpreted.
  *  - NaN or Inf in a point or a matrix, matrices that are not 3x4 or not of
  *    rank 3, and a different number of points per view all throw
- *    cv::Exception naming the argument (and the point index).
+ *    cv::Exception naming the argument (and the point index).  In the
+ *    N-view form a (NaN, NaN) pair is a view the point lacks, not an error
+ *    (as in the C API, the CLI and Python).
  *  - Empty input gives empty output (OpenCV throws).
  *  - The homogeneous output is of unit norm with w >= 0 (OpenCV's is of unit
  *    norm too, with either sign; its contract leaves the scale free, and code
@@ -104,6 +106,10 @@ struct OPTRI_OPENCV_API TriangulationOptions {
     double robustPx;   /* the threshold (Px) or sigma (Chi2), pixels, > 0  */
     double confidence; /* Chi2: in (0, 1), default 0.999                  */
     int maxRejected;   /* the most views a point may lose, default 2       */
+    double minAngleDeg; /* opt-in flag, degrees (0: off, the default; to
+                           180): a point that would be ok and whose rays
+                           meet below this angle gets status small_angle
+                           (OPTRI_SMALL_ANGLE), as COLMAP's min_tri_angle */
 
     TriangulationOptions();
 };
@@ -140,10 +146,14 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray
  * @param[out] errors      1xN CV_64F: sum over both views of the squared
  *                         distance between observed and corrected point, px^2.
  * @param[out] statuses    1xN CV_32S: optri_status_t of each point (0 ok,
- *                         1 not converged, 2 behind a camera, 3 degenerate);
+ *                         1 not converged, 2 behind a camera, 3 degenerate,
+ *                         4 small angle: only with options.minAngleDeg);
  *                         see statusName().
  * @param[out] iterations  1xN CV_32S: correction iterations (0 for Linear).
- * Any of the three may be cv::noArray().
+ * @param[out] angles      1xN CV_64F: the triangulation angle of each point,
+ *                         the largest angle between its rays, degrees (0 at
+ *                         infinity); optri_result_t.angle_deg.
+ * Any of the four may be cv::noArray().
  */
 OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray projMatr2,
                                         cv::InputArray projPoints1, cv::InputArray projPoints2,
@@ -151,7 +161,8 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray
                                         const TriangulationOptions &options,
                                         cv::OutputArray errors = cv::noArray(),
                                         cv::OutputArray statuses = cv::noArray(),
-                                        cv::OutputArray iterations = cv::noArray());
+                                        cv::OutputArray iterations = cv::noArray(),
+                                        cv::OutputArray angles = cv::noArray());
 
 /*
  * Triangulation from two or more views, with the signature and the 3xN CV_64F
@@ -160,7 +171,13 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArray projMatr1, cv::InputArray
  * @param[in]  points2d             one point array per view (std::vector<cv::Mat>,
  *                                  std::vector<std::vector<cv::Point2d>>, ...), each
  *                                  holding the same N points in any layout accepted
- *                                  by the two-view form.
+ *                                  by the two-view form.  A (NaN, NaN) pair marks a
+ *                                  view the point lacks (partial tracks, as in the
+ *                                  C API, the CLI and Python): the point is
+ *                                  triangulated from the views it has, at least two.
+ *                                  One NaN of a pair, or an Inf, throws StsBadArg;
+ *                                  fewer than two observed views StsBadSize, naming
+ *                                  the point.
  * @param[in]  projection_matrices  one 3x4 CV_32F/CV_64F matrix per view
  *                                  (std::vector<cv::Mat> or std::vector<cv::Matx34d>).
  * @param[out] points3d             3xN CV_64F Euclidean points.
@@ -190,14 +207,17 @@ OPTRI_OPENCV_API void triangulatePoints(cv::InputArrayOfArrays points2d,
  * the optimal method's, optri_method_max_views()) falls back to
  * Method::Linear; the iteration count 0 then shows it.  views and rejected
  * (1 x N CV_32S) are the bit masks (bit k: view k) of the views each point
- * used and of those options.robust left out (0 without a rule).
+ * used and of those options.robust left out (0 without a rule); angles
+ * (1 x N CV_64F) their triangulation angles, as in the two-view options
+ * overload.
  */
 OPTRI_OPENCV_API void
 triangulatePoints(cv::InputArrayOfArrays points2d, cv::InputArrayOfArrays projection_matrices,
                   cv::OutputArray points3d, const TriangulationOptions &options,
                   cv::OutputArray errors = cv::noArray(), cv::OutputArray statuses = cv::noArray(),
                   cv::OutputArray iterations = cv::noArray(), cv::OutputArray views = cv::noArray(),
-                  cv::OutputArray rejected = cv::noArray());
+                  cv::OutputArray rejected = cv::noArray(),
+                  cv::OutputArray angles = cv::noArray());
 
 /*
  * Optimal correction of matches for a fundamental matrix, with the contract

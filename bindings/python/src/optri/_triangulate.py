@@ -47,13 +47,25 @@ class TriangulationResult:
         covariance: (N, 3, 3) float64, the first-order covariance of each point
                     (the KCR bound: sigma^2 (sum_k A_k^T A_k)^-1 over its views,
                     A_k the 2 x 3 Jacobian of view k's pixel projection), in
-                    world units^2; NaN where a point has none (at infinity, bad
-                    input).  None unless asked for (``covariance=True``).
+                    world units^2; NaN where a point has none (``DEGENERATE``:
+                    the data do not determine it; bad input).  None unless asked
+                    for (``covariance=True``).  It is first-order: below a few
+                    degrees of ``angle_deg`` it underestimates the spread (the
+                    README's table), and with sigma estimated from few views its
+                    (X - X_true)^T V^-1 (X - X_true) has heavy tails.
         sigma_px:   (N,) float64, the pixel noise each covariance used; None
                     unless asked for.
         sigma_estimated: True when ``sigma_px`` is each point's own estimate
                     sqrt(err_px2 / (2n - 3)) for its n views, False when it is
-                    the caller's ``sigma``.
+                    the caller's ``sigma``.  An estimate from one point's
+                    residual is noisy: (X - X_true)^T V^-1 (X - X_true) is then
+                    3 F(3, 2n - 3), of infinite mean for two views (measured:
+                    mean 8.7e5, median 5.2, 42 % above the chi2(3) 95 % point)
+                    and mean 9 for three; give ``sigma`` when it is known
+                    (README, "Measured results").
+        angle_deg:  (N,) float64, the triangulation angle: the largest angle
+                    between two of the point's rays, degrees (COLMAP's); 0 at
+                    infinity, NaN without a point.
     """
 
     points: np.ndarray
@@ -68,6 +80,7 @@ class TriangulationResult:
     sigma_px: np.ndarray | None = field(default=None, repr=False)
     sigma_estimated: bool = False
     rejected: np.ndarray = field(default=None, repr=False)
+    angle_deg: np.ndarray | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.points)
@@ -106,6 +119,7 @@ def triangulate(
     robust_sigma: float | None = None,
     confidence: float | None = None,
     max_rejected: int | None = None,
+    min_angle: float | None = None,
 ) -> TriangulationResult:
     """Triangulate N points, each seen in two or more of V views.
 
@@ -137,9 +151,15 @@ def triangulate(
                  defaults (``_core.options_default()``).
         threads: worker threads of the batch, 0 for one per CPU; None for the
                  core's default (1).  The results do not depend on it.
-        covariance: also compute each point's covariance (``result.covariance``).
-        sigma:   the pixel noise for it (standard deviation of each coordinate);
-                 None: estimated for each point from its own residual.
+        covariance: also compute each point's covariance (``result.covariance``);
+                 NaN for a point whose status says the data do not determine
+                 it (``Status.DEGENERATE``) or that has no point.
+        sigma:   the pixel noise for it (standard deviation of each coordinate),
+                 the core's rule: 0 or None to estimate it for each point from
+                 its own residual, else from ``optri.SIGMA_MIN`` to
+                 ``optri.SIGMA_MAX`` (1e-6 to 1e6) pixels.  Only with
+                 ``covariance=True`` (as the CLI's --sigma only with
+                 --covariance).
         robust:  an outlier rule, in pixels: a view is an inlier when its own
                  reprojection error is at most this.  A point that fails is
                  answered from the largest set of its views that passes
@@ -155,6 +175,11 @@ def triangulate(
         max_rejected: the most views a point may lose (the cost of a failing
                  n-view point is up to sum C(n, r), r <= max_rejected, solves);
                  None: the core's 2.
+        min_angle: opt-in flag, degrees (0 to 180; None or 0: off): a point that
+                 would be ``Status.OK`` (or ``Status.VIEWS_LEFT_OUT``, its
+                 ``rejected`` kept) and whose ``angle_deg`` is below it is
+                 ``Status.SMALL_ANGLE`` instead (COLMAP's min_tri_angle), the
+                 core's ``min_angle_deg``.
 
     Returns:
         ``TriangulationResult`` with points (N, 3), err_px2 (N,), status (N,),
@@ -203,9 +228,12 @@ def triangulate(
         rule = (_ROBUST_CHI2, _real(robust_sigma, "robust_sigma"))
     elif confidence is not None or max_rejected is not None:
         raise ValueError("confidence and max_rejected need robust or robust_sigma")
+    if sigma is not None and not covariance:
+        raise ValueError(f"sigma sets the pixel noise of covariance=True, which is not given "
+                         f"(got sigma={sigma!r})")
     return run(P, x, method, f0, solver, max_iterations, tol, threads,
                covariance=bool(covariance), sigma=sigma, rule=rule,
-               confidence=confidence, max_rejected=max_rejected)
+               confidence=confidence, max_rejected=max_rejected, min_angle=min_angle)
 
 
 def _enum(value, table, name):
@@ -234,7 +262,7 @@ _ROBUST_OFF, _ROBUST_PX, _ROBUST_CHI2 = 0, 1, 2
 
 def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=None,
         names=None, covariance=False, sigma=None, rule=None, confidence=None,
-        max_rejected=None):
+        max_rejected=None, min_angle=None):
     """Call the C layer on checked arrays: P (V, 3, 4), x (N, V, 2) float64.
 
     The ranges of the options are checked by the core; this maps our names
@@ -256,14 +284,15 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         names=names,
         fallback=True,
         covariance=covariance,
-        sigma=0.0 if sigma is None else _positive_sigma(sigma),
+        sigma=0.0 if sigma is None else _real(sigma, "sigma"),
         robust=_ROBUST_OFF if rule is None else rule[0],
         robust_px=0.0 if rule is None else rule[1],
         confidence=d["confidence"] if confidence is None else _real(confidence, "confidence"),
         max_rejected=d["max_rejected"] if max_rejected is None else _whole(max_rejected,
                                                                            "max_rejected"),
+        min_angle=0.0 if min_angle is None else _real(min_angle, "min_angle"),
     )
-    X, Xh, err, status, iters, corr, used, views, cov, sig, rejected = out
+    X, Xh, err, status, iters, corr, used, views, cov, sig, rejected, angle = out
     return TriangulationResult(
         points=X,
         points_h=Xh,
@@ -275,19 +304,10 @@ def run(P, x, method, f0, solver=None, max_iterations=None, tol=None, threads=No
         views=views,
         covariance=cov,
         sigma_px=sig,
-        sigma_estimated=covariance and sigma is None,
+        angle_deg=angle,
+        sigma_estimated=bool(covariance) and (sigma is None or float(sigma) == 0.0),
         rejected=rejected,
     )
-
-
-def _positive_sigma(value):
-    """The caller's sigma: a number the core accepts and, since None (not 0)
-    asks for the estimate here, above 0."""
-    s = _real(value, "sigma")
-    if not s > 0:
-        raise ValueError(f"sigma must be > 0 pixels (None: estimated from each point's "
-                         f"residual), got {value!r}")
-    return s
 
 
 def method_max_views(method: str) -> int:
