@@ -25,7 +25,14 @@ target_link_libraries(optri_test_support PUBLIC Eigen3::Eigen optri::optri PkgCo
 # instrumenting its Eigen templates makes it some fifty times slower; it is
 # built without the sanitizers (it still links into sanitized executables,
 # and the library under test stays instrumented).
+# Eigen decides per translation unit whether malloc is aligned enough, and
+# says no under __SANITIZE_ADDRESS__: the uninstrumented oracle and the
+# instrumented tests would then disagree about how Eigen frees what it
+# allocates (ASan: "attempting free on address which was not malloc()-ed",
+# when the linker keeps one TU's allocate and the other's destructor).
+# One answer for every TU that links the support library.
 if(OPTRI_SANITIZE)
+  target_compile_definitions(optri_test_support PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=0)
   get_target_property(_support_opts optri_test_support COMPILE_OPTIONS)
   if(_support_opts)
     list(FILTER _support_opts EXCLUDE REGEX "^-f(no-)?sanitize")
